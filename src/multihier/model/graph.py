@@ -42,7 +42,7 @@ class Vertex:
     id: str
     type: str = "place"
     label: str | None = None
-    annotations: Annotations = field(default=_EMPTY)
+    annotations: Annotations = field(default_factory=dict)
     position: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
@@ -68,7 +68,7 @@ class Edge:
     type: str = "nav"
     weight: float = 1.0
     label: str | None = None
-    annotations: Annotations = field(default=_EMPTY)
+    annotations: Annotations = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not isinstance(self.id, str) or not self.id:
