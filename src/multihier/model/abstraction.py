@@ -25,7 +25,6 @@ every superedge a subedge).
 
 from __future__ import annotations
 
-from collections import defaultdict
 from collections.abc import Iterable, Mapping
 from types import MappingProxyType
 from typing import Any
@@ -50,35 +49,48 @@ class Abstraction:
         self._upper = upper
         self._nu = dict(nu)
         self._eps = dict(epsilon)
+        self._nu_inv: dict[str, frozenset[str]] | None = None
+        self._eps_inv: dict[str, frozenset[str]] | None = None
         self._check()
-        nu_inv: dict[str, set[str]] = defaultdict(set)
-        for a, b in self._nu.items():
-            nu_inv[b].add(a)
-        eps_inv: dict[str, set[str]] = defaultdict(set)
-        for z, y in self._eps.items():
-            eps_inv[y].add(z)
-        self._nu_inv = {b: frozenset(s) for b, s in nu_inv.items()}
-        self._eps_inv = {y: frozenset(s) for y, s in eps_inv.items()}
+
+    @classmethod
+    def _trusted(
+        cls,
+        lower: AnnotatedGraph,
+        upper: AnnotatedGraph,
+        nu: dict[str, str],
+        epsilon: dict[str, str],
+    ) -> Abstraction:
+        """An abstraction known to satisfy (1) by construction (identity, composition, grouping)."""
+        a = cls.__new__(cls)
+        a._lower, a._upper, a._nu, a._eps = lower, upper, nu, epsilon
+        a._nu_inv = a._eps_inv = None
+        return a
 
     def _check(self) -> None:
         lv, le = self._lower.vertices, self._lower.edges
         uv, ue = self._upper.vertices, self._upper.edges
-        for a, b in self._nu.items():
-            if a not in lv:
-                raise AbstractionError(f"ν maps {a!r}, which is no vertex of the lower graph")
-            if b not in uv:
-                raise AbstractionError(
-                    f"ν maps vertex {a!r} to {b!r}, which is no vertex of the upper graph"
-                )
+        nu = self._nu
+        if not (nu.keys() <= lv.keys() and set(nu.values()) <= uv.keys()):
+            for a, b in nu.items():
+                if a not in lv:
+                    raise AbstractionError(f"ν maps {a!r}, which is no vertex of the lower graph")
+                if b not in uv:
+                    raise AbstractionError(
+                        f"ν maps vertex {a!r} to {b!r}, which is no vertex of the upper graph"
+                    )
         for z, y in self._eps.items():
-            if z not in le:
+            edge = le.get(z)
+            if edge is None:
                 raise AbstractionError(f"ε maps {z!r}, which is no edge of the lower graph")
-            if y not in ue:
+            sup = ue.get(y)
+            if sup is None:
                 raise AbstractionError(
                     f"ε maps edge {z!r} to {y!r}, which is no edge of the upper graph"
                 )
-            edge, sup = le[z], ue[y]
-            ni, nt = self._nu.get(edge.ini), self._nu.get(edge.ter)
+            ni, nt = nu.get(edge.ini), nu.get(edge.ter)
+            if ni == sup.ini and nt == sup.ter and ni != nt:
+                continue
             if ni is None or nt is None:
                 missing = edge.ini if ni is None else edge.ter
                 raise AbstractionError(
@@ -90,12 +102,11 @@ class Abstraction:
                     f"edge {z!r} ({edge.ini} -> {edge.ter}) lies inside supervertex {ni!r} "
                     f"and cannot be abstracted, yet ε maps it to {y!r} (constraint 1b)"
                 )
-            if (sup.ini, sup.ter) != (ni, nt):
-                raise AbstractionError(
-                    f"edge {z!r} ({edge.ini} -> {edge.ter}) is abstracted to superedge {y!r} "
-                    f"({sup.ini} -> {sup.ter}) whose ends disagree with its supervertices "
-                    f"({ni} -> {nt}) (constraint 1c)"
-                )
+            raise AbstractionError(
+                f"edge {z!r} ({edge.ini} -> {edge.ter}) is abstracted to superedge {y!r} "
+                f"({sup.ini} -> {sup.ter}) whose ends disagree with its supervertices "
+                f"({ni} -> {nt}) (constraint 1c)"
+            )
 
     # -- the four components ---------------------------------------------------------------
 
@@ -126,12 +137,16 @@ class Abstraction:
         return self._eps.get(edge_id)
 
     def subvertices(self, vertex_id: str) -> frozenset[str]:
-        """ν⁻¹(b): the subvertices of ``b`` in the lower graph."""
-        return self._nu_inv.get(vertex_id, frozenset())
+        """ν⁻¹(b): the subvertices of ``b`` in the lower graph (empty when it has none)."""
+        if self._nu_inv is None:
+            self._nu_inv = _inverse(self._nu)
+        return self._nu_inv.get(vertex_id, _NOTHING)
 
     def subedges(self, edge_id: str) -> frozenset[str]:
-        """ε⁻¹(y): the subedges of ``y`` in the lower graph."""
-        return self._eps_inv.get(edge_id, frozenset())
+        """ε⁻¹(y): the subedges of ``y`` in the lower graph (empty when it has none)."""
+        if self._eps_inv is None:
+            self._eps_inv = _inverse(self._eps)
+        return self._eps_inv.get(edge_id, _NOTHING)
 
     # -- properties ------------------------------------------------------------------------
 
@@ -152,11 +167,13 @@ class Abstraction:
 
     def uncovered_vertices(self) -> list[str]:
         """Supervertices of H without a subvertex."""
-        return [b for b in self._upper.vertices if b not in self._nu_inv]
+        images = set(self._nu.values())
+        return [b for b in self._upper.vertices if b not in images]
 
     def uncovered_edges(self) -> list[str]:
         """Superedges of H without a subedge."""
-        return [y for y in self._upper.edges if y not in self._eps_inv]
+        images = set(self._eps.values())
+        return [y for y in self._upper.edges if y not in images]
 
     def is_complete(self) -> bool:
         """ν total and ε defined on every edge that crosses between two supervertices."""
@@ -171,7 +188,9 @@ class Abstraction:
     @classmethod
     def identity(cls, graph: AnnotatedGraph) -> Abstraction:
         """I(G) = (G, G, id, id)."""
-        return cls(graph, graph, {v: v for v in graph.vertices}, {z: z for z in graph.edges})
+        return cls._trusted(
+            graph, graph, {v: v for v in graph.vertices}, {z: z for z in graph.edges}
+        )
 
     def compose(self, first: Abstraction) -> Abstraction:
         """``self • first``: apply ``first`` (A1), then ``self`` (A2), as in (2).
@@ -183,9 +202,11 @@ class Abstraction:
                 "composition A2 • A1 is undefined: the upper graph of A1 "
                 f"({first.upper!r}) is not the lower graph of A2 ({self.lower!r})"
             )
-        nu = {a: self._nu[b] for a, b in first._nu.items() if b in self._nu}
-        eps = {z: self._eps[y] for z, y in first._eps.items() if y in self._eps}
-        return Abstraction(first.lower, self.upper, nu, eps)
+        nu2, eps2 = self._nu, self._eps
+        nu = {a: nu2[b] for a, b in first._nu.items() if b in nu2}
+        eps = {z: eps2[y] for z, y in first._eps.items() if y in eps2}
+        # (1) holds for ν2∘ν1, ε2∘ε1 whenever it holds for both factors: no check needed.
+        return Abstraction._trusted(first.lower, self.upper, nu, eps)
 
     def __matmul__(self, first: Abstraction) -> Abstraction:
         """``A2 @ A1`` is ``A2 • A1``."""
@@ -227,56 +248,83 @@ class Abstraction:
 
         ``groups`` maps each supervertex id to its subvertices. One superedge is derived per
         ordered pair of supervertices and edge type that some crossing edge joins; its id is
-        ``"<type>:<ini>><ter>"`` and its weight the least weight of its subedges. A supervertex
+        ``"<type>:<ini>><ter>"`` (``#2``, ``#3``... appended should two such ids coincide) and
+        its weight the least weight of its subedges. A supervertex
         takes the type of its subvertices when they share one, otherwise ``"region"``, and the
         mean position of its subvertices when all have one.
 
-        Raises :class:`AbstractionError` for a member that is no vertex of ``lower`` or that
-        lies in two groups. A vertex in no group is allowed here (ν is partial); the CVAGraph*
-        check reports it.
+        Raises :class:`AbstractionError` for a member that is no vertex of ``lower``, that
+        lies in two groups or that one group names twice. A vertex in no group is allowed here
+        (ν is partial); the CVAGraph* check reports it.
         """
         labels = labels or {}
         types = types or {}
         annotations = annotations or {}
+        lv = lower.vertices
         nu: dict[str, str] = {}
         members: dict[str, list[str]] = {}
         for sup, subs in groups.items():
-            members[sup] = []
+            group = members[sup] = []
             for a in subs:
-                if a not in lower.vertices:
+                if a not in lv:
                     raise AbstractionError(
                         f"group {sup!r} names {a!r}, which is no vertex of the lower level"
                     )
                 if a in nu:
+                    if nu[a] == sup:
+                        raise AbstractionError(f"group {sup!r} names vertex {a!r} twice")
                     raise AbstractionError(
                         f"vertex {a!r} lies in two groups of one level: {nu[a]!r} and {sup!r}"
                     )
                 nu[a] = sup
-                members[sup].append(a)
+                group.append(a)
         supervertices = []
         for sup, subs in members.items():
-            sub_types = {lower.vertices[a].type for a in subs}
+            sub_types = {lv[a].type for a in subs}
             vtype = types.get(sup) or (next(iter(sub_types)) if len(sub_types) == 1 else "region")
-            positions = [lower.vertices[a].position for a in subs]
+            positions = [p for a in subs if (p := lv[a].position) is not None]
             position = None
-            if subs and all(p is not None for p in positions):
-                dims = min(len(p) for p in positions if p is not None)
-                position = tuple(
-                    sum(p[i] for p in positions if p is not None) / len(positions)
-                    for i in range(dims)
-                )
+            if subs and len(positions) == len(subs):
+                dims = min(len(p) for p in positions)
+                position = tuple(sum(p[i] for p in positions) / len(positions) for i in range(dims))
             supervertices.append(
                 Vertex(sup, vtype, labels.get(sup), annotations.get(sup, {}), position)
             )
         weights: dict[tuple[str, str, str], float] = {}
-        eps: dict[str, str] = {}
+        crossing: dict[str, tuple[str, str, str]] = {}
         for z, e in lower.edges.items():
             ni, nt = nu.get(e.ini), nu.get(e.ter)
             if ni is None or nt is None or ni == nt:
                 continue
             key = (e.type, ni, nt)
-            weights[key] = min(weights.get(key, e.weight), e.weight)
-            eps[z] = f"{e.type}:{ni}>{nt}"
-        superedges = [Edge(f"{t}:{i}>{j}", i, j, t, w) for (t, i, j), w in weights.items()]
+            w = weights.get(key)
+            if w is None or e.weight < w:
+                weights[key] = e.weight
+            crossing[z] = key
+        ids: dict[tuple[str, str, str], str] = {}
+        taken: set[str] = set()
+        for key in weights:
+            t, i, j = key
+            sid = base = f"{t}:{i}>{j}"
+            n = 1
+            while sid in taken:  # ids holding ':' or '>' can spell the same superedge id
+                n += 1
+                sid = f"{base}#{n}"
+            taken.add(sid)
+            ids[key] = sid
+        superedges = [Edge(ids[key], key[1], key[2], key[0], w) for key, w in weights.items()]
+        eps = {z: ids[key] for z, key in crossing.items()}
         upper = AnnotatedGraph(supervertices, superedges, name=name)
-        return cls(lower, upper, nu, eps)
+        # ε is derived from ν exactly as (1) demands: no check needed.
+        return cls._trusted(lower, upper, nu, eps)
+
+
+_NOTHING: frozenset[str] = frozenset()
+
+
+def _inverse(f: Mapping[str, str]) -> dict[str, frozenset[str]]:
+    """The refining function of ``f``: each image mapped to the set of its preimages."""
+    inv: dict[str, list[str]] = {}
+    for x, y in f.items():
+        inv.setdefault(y, []).append(x)
+    return {y: frozenset(xs) for y, xs in inv.items()}

@@ -42,7 +42,7 @@ class Vertex:
     id: str
     type: str = "place"
     label: str | None = None
-    annotations: Annotations = field(default_factory=dict)
+    annotations: Annotations = field(default_factory=dict, hash=False)
     position: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
@@ -50,7 +50,14 @@ class Vertex:
             raise GraphError(f"vertex id must be a non-empty string, got {self.id!r}")
         object.__setattr__(self, "annotations", _freeze(self.annotations))
         if self.position is not None:
-            object.__setattr__(self, "position", tuple(float(c) for c in self.position))
+            try:
+                position = tuple(float(c) for c in self.position)
+            except (TypeError, ValueError):
+                raise GraphError(
+                    f"vertex {self.id!r}: position must be a sequence of numbers, "
+                    f"got {self.position!r}"
+                ) from None
+            object.__setattr__(self, "position", position)
 
     @property
     def name(self) -> str:
@@ -68,15 +75,22 @@ class Edge:
     type: str = "nav"
     weight: float = 1.0
     label: str | None = None
-    annotations: Annotations = field(default_factory=dict)
+    annotations: Annotations = field(default_factory=dict, hash=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.id, str) or not self.id:
             raise GraphError(f"edge id must be a non-empty string, got {self.id!r}")
-        weight = float(self.weight)
-        if not math.isfinite(weight) or weight < 0:
+        weight = self.weight
+        if type(weight) is not float:
+            try:
+                weight = float(weight)
+            except (TypeError, ValueError):
+                raise GraphError(
+                    f"edge {self.id!r}: weight must be a finite number >= 0, got {weight!r}"
+                ) from None
+            object.__setattr__(self, "weight", weight)
+        if not 0.0 <= weight < math.inf:  # also refuses NaN
             raise GraphError(f"edge {self.id!r}: weight must be a finite number >= 0, got {weight}")
-        object.__setattr__(self, "weight", weight)
         object.__setattr__(self, "annotations", _freeze(self.annotations))
 
     @property

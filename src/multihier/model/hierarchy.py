@@ -68,6 +68,14 @@ class Hierarchy:
                 f"hierarchy {name!r}: {len(names)} level names for "
                 f"{len(self._abstractions) + 1} levels"
             )
+        for k, level_name in enumerate(names):
+            if not level_name:
+                raise HierarchyError(f"hierarchy {name!r}: level {k} has an empty name")
+            if level_name in names[:k]:
+                raise HierarchyError(
+                    f"hierarchy {name!r}: levels {names.index(level_name)} and {k} are both "
+                    f"named {level_name!r}"
+                )
         self.level_names: tuple[str, ...] = tuple(names) or tuple(
             ["ground"] + [f"L{i}" for i in range(1, len(self._abstractions) + 1)]
         )

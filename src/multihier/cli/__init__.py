@@ -1,0 +1,49 @@
+"""The command line: ``multihier examples | check | demo``.
+
+The console script ``multihier`` runs :data:`app`. Every command runs inside
+:func:`multihier.cli.common.guarded`, so an error is one line on stderr and an exit code
+(2 for a problem with the input, 1 for an internal error), never a traceback.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from multihier import __version__
+from multihier.cli.common import guarded
+from multihier.cli.demo import demo
+from multihier.cli.world import check, examples
+
+app = typer.Typer(
+    name="multihier",
+    help="Multihierarchical interactive task planning: one world model, several hierarchies.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_show_locals=False,
+)
+
+for command in (examples, check, demo):
+    app.command()(guarded(command))
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"multihier {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_print_version, is_eager=True, help="Print the version."
+        ),
+    ] = False,
+) -> None:
+    """Multihierarchical interactive task planning (Galindo, Fernández-Madrigal, González 2008)."""
+
+
+__all__ = ["app"]

@@ -1,0 +1,11 @@
+; A direct corridor a-d of length 100 and a detour a-b-c-d of length 30.
+(define (problem detour)
+  (:domain weighted)
+  (:objects a b c d - place)
+  (:init (robot-at a)
+         (nav a d) (nav d a) (nav a b) (nav b a) (nav b c) (nav c b) (nav c d) (nav d c)
+         (= (dist a d) 100) (= (dist d a) 100) (= (dist a b) 10) (= (dist b a) 10)
+         (= (dist b c) 10) (= (dist c b) 10) (= (dist c d) 10) (= (dist d c) 10)
+         (= (total-cost) 0))
+  (:goal (robot-at d))
+  (:metric minimize (total-cost)))
