@@ -596,7 +596,9 @@ def test_random_worlds_round_trip(world: World) -> None:
     assert world.model.check() == []
     text = dump_world(world)
     back = loads_world(text)
-    assert back.model.ground == world.model.ground
+    ground, again = world.model.ground, back.model.ground
+    assert list(again.vertices.values()) == list(ground.vertices.values())
+    assert dict(again.edges) == dict(ground.edges)
     for name, h in world.model.hierarchies.items():
         other = back.model.hierarchy(name)
         assert other.levels == h.levels

@@ -1,4 +1,4 @@
-"""The command line: ``multihier examples | check | demo``.
+"""The command line: ``multihier examples | check | pddl | generate | build-hierarchy | demo``.
 
 The console script ``multihier`` runs :data:`app`. Every command runs inside
 :func:`multihier.cli.common.guarded`, so an error is one line on stderr and an exit code
@@ -12,8 +12,10 @@ from typing import Annotated
 import typer
 
 from multihier import __version__
+from multihier.cli.build import build_hierarchy, generate
 from multihier.cli.common import guarded
 from multihier.cli.demo import demo
+from multihier.cli.planning import pddl
 from multihier.cli.world import check, examples
 
 app = typer.Typer(
@@ -24,7 +26,7 @@ app = typer.Typer(
     pretty_exceptions_show_locals=False,
 )
 
-for command in (examples, check, demo):
+for command in (examples, check, pddl, generate, build_hierarchy, demo):
     app.command()(guarded(command))
 
 
