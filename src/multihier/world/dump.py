@@ -60,8 +60,20 @@ def _represent_flow_list(dumper: yaml.SafeDumper, data: _FlowList) -> yaml.Node:
     return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
 
 
+# Characters that YAML reads as line breaks (or a byte-order mark) but that PyYAML, allowed to
+# write Unicode, would write as they are, in plain or single-quoted style, where reading folds
+# them: strings holding one are written double-quoted, where they are escaped.
+_READ_AS_BREAKS = frozenset("\x85\u2028\u2029\ufeff")
+
+
+def _represent_str(dumper: yaml.SafeDumper, data: str) -> yaml.Node:
+    style = '"' if not _READ_AS_BREAKS.isdisjoint(data) else None
+    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style=style)
+
+
 _Dumper.add_representer(_Flow, _represent_flow)
 _Dumper.add_representer(_FlowList, _represent_flow_list)
+_Dumper.add_representer(str, _represent_str)
 
 
 def dump_world(world: World) -> str:
