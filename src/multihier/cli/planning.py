@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, cast
+from typing import Annotated
 
 import typer
 
@@ -87,7 +87,7 @@ def pddl(
         raise CommandLineError(f"unknown dialect {dialect!r}: use one of {', '.join(DIALECTS)}")
     loaded = resolve_world(world, example)
     problem = export_problem(loaded, goal, hierarchy, level)
-    chosen = cast(Dialect, dialect)
+    chosen: Dialect = dialect
     domain_text, problem_text = problem.to_pddl(chosen)
     if out.exists() and not out.is_dir():
         raise CommandLineError(f"--out {out} exists and is not a folder")
