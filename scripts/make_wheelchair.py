@@ -82,6 +82,8 @@ CORRIDORS: dict[int, list[str]] = {
 
 DOOR_STATES = {9: "locked", 14: "closed"}  # every other door is open
 
+OBJECT_TYPES = frozenset({"person", "key", "keybox"})
+
 # Planning hierarchy: corridor segments of level 1, then level 2 and level 3 groupings.
 SEGMENTS: list[list[str]] = [
     ["w4", "e9", "e8"],
@@ -116,6 +118,7 @@ class Builder:
     vertices: list[str] = field(default_factory=list)
     edges: list[str] = field(default_factory=list)
     room_members: dict[int, list[str]] = field(default_factory=dict)
+    objects: dict[str, str] = field(default_factory=dict)  # object vertex id -> label
 
     def vertex(
         self,
@@ -124,8 +127,9 @@ class Builder:
         label: str,
         at: tuple[float, float],
         state: str | None = None,
+        goal: bool = False,
     ) -> None:
-        """Add a vertex line."""
+        """Add a vertex line (``goal``: the place one goes to in its room, see docs/worlds.md)."""
         parts = [f"id: {vid}"]
         if vtype != "place":
             parts.append(f"type: {vtype}")
@@ -133,7 +137,11 @@ class Builder:
         parts.append(f"at: [{at[0]:.1f}, {at[1]:.1f}]")
         if state is not None:
             parts.append(f"annotations: {{state: {state}}}")
+        if goal:
+            parts.append("annotations: {goal: true}")
         self.vertices.append("  - {" + ", ".join(parts) + "}")
+        if vtype in OBJECT_TYPES:
+            self.objects[vid] = label
 
     def between(self, a: str, b: str) -> None:
         """Add a navigable edge in both directions (weight: the Euclidean distance)."""
@@ -191,7 +199,7 @@ def _build() -> Builder:
     b.vertices.append("  # the desk in office 9, the KeyBox, people and keys")
     b.edges.append("  # the desk; where the KeyBox and the people are; who holds which key")
     rx, ry = _office_positions(9)[1]
-    b.vertex("desk", "place", "Desk", (rx - 2.0, ry + 1.0))
+    b.vertex("desk", "place", "Desk", (rx - 2.0, ry + 1.0), goal=True)
     b.between("r9", "desk")
     b.room_members[9].append("desk")
     rx, ry = _office_positions(7)[1]
@@ -244,8 +252,15 @@ def _planning(b: Builder) -> list[str]:
     return lines
 
 
+def _object_symbol(vertex_id: str) -> str:
+    """The id of the user's level-1 symbol that stands for the object ``vertex_id`` alone."""
+    return f"obj-{vertex_id}"
+
+
 def _communication(b: Builder) -> list[str]:
-    """The user's hierarchy: Rooms 1-18 and Corridors 1-4 (Fig. 9), then the two wings."""
+    """The user's hierarchy: Rooms 1-18, Corridors 1-4 (Fig. 9) and, on their own, the people
+    and things the user talks about (Peter, Mark, Mary, the KeyBox, the keys); then the two
+    wings, each with the objects in its rooms."""
     lines = [
         "  - name: user",
         "    kind: communication",
@@ -254,10 +269,18 @@ def _communication(b: Builder) -> list[str]:
         "      - name: L1",
         "        groups:",
     ]
-    lines += [_group(f"room{k}", b.room_members[k], f"Room {k}") for k in range(1, 19)]
+    objects = {k: [v for v in b.room_members[k] if v in b.objects] for k in b.room_members}
+    for k in range(1, 19):
+        places = [v for v in b.room_members[k] if v not in b.objects]
+        lines.append(_group(f"room{k}", places, f"Room {k}"))
     lines += [_group(f"corridor{c}", CORRIDORS[c], f"Corridor {c}") for c in CORRIDORS]
+    # The people and things the user talks about are symbols of their own: "ASK Peter".
+    for k in range(1, 19):
+        lines += [_group(_object_symbol(v), [v], b.objects[v]) for v in objects[k]]
     west = ["corridor1", "corridor2"] + [f"room{k}" for k in range(1, 10)]
     east = ["corridor3", "corridor4"] + [f"room{k}" for k in range(10, 19)]
+    west += [_object_symbol(v) for k in range(1, 10) for v in objects[k]]
+    east += [_object_symbol(v) for k in range(10, 19) for v in objects[k]]
     lines += [
         "      - name: L2",
         "        groups:",

@@ -377,16 +377,51 @@ def test_wheelchair_user_hierarchy(wheelchair: World) -> None:
     user = wheelchair.model.hierarchy("user")
     assert (user.kind.value, user.owner) == ("communication", "user")
     rooms = {f"Room {k}" for k in range(1, 19)}
-    assert labels(user, user.symbols(1)) == rooms | set(CORRIDOR_ENTRANCES)
-    extra = {7: {"keybox", "key4"}, 1: {"peter", "key3"}, 11: {"mark", "key2"}}
-    extra |= {12: {"mary", "key1"}, 9: {"desk"}}
+    # The people and things the user talks about are level-1 symbols of their own, so that
+    # PlanUp keeps them: "TAKE a Key from the KeyBox", "ASK Peter for a Key".
+    west_objects = {"Peter", "key3", "KeyBox", "key4"}
+    east_objects = {"Mark", "key2", "Mary", "key1"}
+    objects = west_objects | east_objects
+    assert labels(user, user.symbols(1)) == rooms | set(CORRIDOR_ENTRANCES) | objects
     for k in range(1, 19):
-        assert ground_of(user, f"Room {k}") == {f"d{k}", f"r{k}"} | extra.get(k, set())
+        extra = {"desk"} if k == 9 else set()
+        assert ground_of(user, f"Room {k}") == {f"d{k}", f"r{k}"} | extra
+    for s in user.symbols(1):
+        if user.label(s) in objects:
+            (vertex,) = user.ground_vertices(s)
+            assert user.label(vertex) == user.label(s)
+    # The derived superedges tie each object to its room: Peter at Room 1, key3 held by Peter.
+    level1 = user.level(1)
+    relations = {
+        (e.type, user.label(e.ini), user.label(e.ter))
+        for e in level1.edges.values()
+        if e.type != "nav"
+    }
+    assert {
+        ("at", "Peter", "Room 1"),
+        ("holds", "Peter", "key3"),
+        ("at", "KeyBox", "Room 7"),
+        ("in", "key4", "KeyBox"),
+        ("at", "Mary", "Room 12"),
+        ("opens", "key1", "Room 9"),
+    } <= relations
     wings = {user.label(b): labels(user, user.subvertices(b)) for b in user.symbols(2)}
     assert wings == {
-        "West Wing": {"Corridor 1", "Corridor 2"} | {f"Room {k}" for k in range(1, 10)},
-        "East Wing": {"Corridor 3", "Corridor 4"} | {f"Room {k}" for k in range(10, 19)},
+        "West Wing": {"Corridor 1", "Corridor 2"}
+        | {f"Room {k}" for k in range(1, 10)}
+        | west_objects,
+        "East Wing": {"Corridor 3", "Corridor 4"}
+        | {f"Room {k}" for k in range(10, 19)}
+        | east_objects,
     }
+
+
+def test_goal_annotations_mark_the_places_one_goes_to() -> None:
+    # "go to Sam's Office" ends at Entrance B in the text; "GO to Room 9" at the Desk.
+    for name, vertex in (("office", "l2"), ("wheelchair", "desk")):
+        ground = load_example(name).model.ground
+        marked = {v.id for v in ground if v.annotations.get("goal") is True}
+        assert marked == {vertex}, name
 
 
 def test_wheelchair_planning_hierarchy(wheelchair: World) -> None:

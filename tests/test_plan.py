@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import importlib.resources
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Any
 
 import pytest
 
@@ -111,7 +109,7 @@ def only_places(_i: int, _j: int, b: str) -> bool:
     return b.startswith("b")
 
 
-# -- values ------------------------------------------------------------------------------------
+# -- values ----------------------------------------------------------------------------------------
 
 
 def test_action_keeps_its_name_in_lower_case_and_prints_it_upper_case() -> None:
@@ -157,7 +155,7 @@ def test_a_schema_counts_and_covers_its_plans() -> None:
     assert list(expand(PlanSchema.from_plan(plan("GO b1 b3")))) == [plan("GO b1 b3")]
 
 
-# -- the paper's example (Sec. III-B) -----------------------------------------------------------
+# -- the paper's example (Sec. III-B) --------------------------------------------------------------
 
 
 def test_plan_down_of_go_c1_c2_is_the_six_plans_of_the_paper(l2_l3: GraphStateAbstraction) -> None:
@@ -228,7 +226,7 @@ def test_plan_up_composes_along_the_hierarchy() -> None:
     assert plan_up(p, both, OPERATORS) == plan("GO d1 d1", "TAKE d1 d1 d1", "GO d1 d1")
 
 
-# -- ActionDown and PlanDown ------------------------------------------------------------------
+# -- ActionDown and PlanDown -----------------------------------------------------------------------
 
 
 def test_action_down_refines_repeated_parameters_alike(l2_l3: GraphStateAbstraction) -> None:
@@ -314,7 +312,7 @@ def test_the_empty_plan_refines_and_abstracts_to_itself(l2_l3: GraphStateAbstrac
     assert compress([]) == ()
 
 
-# -- schemas -----------------------------------------------------------------------------------
+# -- schemas ---------------------------------------------------------------------------------------
 
 
 def test_compress_keeps_plans_of_other_names_or_lengths_apart() -> None:
@@ -354,23 +352,55 @@ def test_schema_up_translates_a_schema_as_a_whole(l2_l3: GraphStateAbstraction) 
     assert schema_up(outside, l2_l3, OPERATORS) is None
 
 
-# -- the office world, when it ships --------------------------------------------------------------
+# -- the office world ------------------------------------------------------------------------------
 
 
 def test_paper_example_on_the_office_world() -> None:
-    world: Any = pytest.importorskip("multihier.world")
-    load_example = getattr(world, "load_example", None)
-    office = importlib.resources.files("multihier") / "world" / "examples" / "office.yaml"
-    if load_example is None or not office.is_file():
-        pytest.skip("the office example world and its loader are not there yet")
-    h: Hierarchy = load_example("office").model.hierarchy("planning")
-    low, high = h.level_of("b1"), h.level_of("c1")
-    assert high == low + 1, "c1 should lie one level above b1"
-    sa = GraphStateAbstraction(h.abstraction(low, high))
-    types = {v.id: v.type for v in h.levels[low]}
+    from multihier.world import load_example
 
-    def navigable(_i: int, _j: int, b: str) -> bool:
-        return types[b] not in {"person", "key", "keybox"}
+    h = load_example("office").model.hierarchy("planning")
+    sa = GraphStateAbstraction(h.abstraction("L2", "L3"))
+    assert plan_down(GO_C1_C2, sa) == PAPER_SIX
+    assert [str(s) for s in compress(plan_down(GO_C1_C2, sa))] == [PAPER_SCHEMA]
 
-    assert plan_down(GO_C1_C2, sa, allowed=navigable) == PAPER_SIX
-    assert [str(s) for s in compress(plan_down(GO_C1_C2, sa, allowed=navigable))] == [PAPER_SCHEMA]
+
+def test_fig_7_translations_of_go_c1_c2_on_the_office_world() -> None:
+    # (GO c1 c2) of planning L3 refined to the ground, then abstracted up the employee's
+    # hierarchy with the real Ψa and the indoor domain's operators.
+    from multihier.planning.domain import resolve_domain
+    from multihier.planning.plan import StateAbstractionLike
+    from multihier.planning.state import psi_a
+    from multihier.world import load_example
+
+    world = load_example("office")
+    domain = resolve_domain(world)
+    operators = domain.operator_table()
+    planning = world.model.hierarchy("planning")
+    employee = world.model.hierarchy("employee")
+    down: StateAbstractionLike = psi_a(planning.abstraction(0, "L3"), domain)
+    ground = plan_down(GO_C1_C2, down, limit=1000)
+    assert len(ground) == plan_down_count(GO_C1_C2, down) == 7 * 13
+    schema = plan_down_schema(GO_C1_C2, down)
+    assert set(expand(schema)) == ground
+
+    def translations(level: int) -> list[str]:
+        up: StateAbstractionLike = psi_a(employee.abstraction(0, level), domain)
+        images = {plan_up(p, up, operators) for p in ground}
+        direct = schema_up(schema, up, operators)
+        if None in images:
+            assert images == {None}
+            assert direct is None
+            return ["N/A"]
+        assert direct is not None
+        assert compress(p for p in images if p is not None) == (direct,)
+        return [
+            ", ".join(sorted(employee.label(s) for s in members))
+            for members in direct.actions[0].args
+        ]
+
+    assert translations(1) == [
+        "East Corridor, Hall, Room 3, West Corridor",
+        "East Corridor, Room 1, Room 2, Room 4, Sam's Office, West Corridor",
+    ]
+    assert translations(2) == ["East, Middle, West", "East, Middle, West"]
+    assert translations(3) == ["N/A"]

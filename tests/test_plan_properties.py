@@ -54,7 +54,7 @@ class GraphStateAbstraction:
         return None if predicate in self.undefined else predicate
 
 
-# -- strategies --------------------------------------------------------------------------------
+# -- strategies ------------------------------------------------------------------------------------
 
 
 @st.composite
@@ -146,7 +146,7 @@ def lower_schemas(draw: st.DrawFn) -> tuple[Abstraction, PlanSchema]:
     return a, PlanSchema(tuple(acts))
 
 
-# -- PlanUp undoes PlanDown --------------------------------------------------------------------
+# -- PlanUp undoes PlanDown ------------------------------------------------------------------------
 
 
 @settings(deadline=None)  # generation dominates; keep a loaded machine from flaking
@@ -161,7 +161,7 @@ def test_plan_up_of_every_refinement_is_the_abstract_plan(
         assert plan_up(q, sa, OPERATORS) == p
 
 
-# -- ActionDown meets the conditions of the paper ------------------------------------------------
+# -- ActionDown meets the conditions of the paper --------------------------------------------------
 
 
 @settings(deadline=None)
@@ -205,7 +205,7 @@ def test_action_down_with_a_filter_keeps_exactly_the_allowed_refinements(
     assert action_down(a, sa, allowed) == expected
 
 
-# -- PlanDown meets the conditions of the paper --------------------------------------------------
+# -- PlanDown meets the conditions of the paper ----------------------------------------------------
 
 
 @settings(deadline=None)
@@ -264,7 +264,7 @@ def test_plan_down_and_plan_up_compose_along_abstractions(
         assert plan_up(middle, s2, OPERATORS) == plan_up(r, both, OPERATORS) == p
 
 
-# -- schemas -----------------------------------------------------------------------------------
+# -- schemas ---------------------------------------------------------------------------------------
 
 
 @settings(deadline=None)
@@ -318,7 +318,7 @@ def test_schema_up_is_plan_up_of_every_plan_of_the_schema(
     assert set(expand(up)) == {plan_up(q, sa, OPERATORS) for q in expand(s)}
 
 
-# -- ActionUp is partial ------------------------------------------------------------------------
+# -- ActionUp is partial ---------------------------------------------------------------------------
 
 
 @settings(deadline=None)

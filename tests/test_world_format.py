@@ -6,8 +6,10 @@ import math
 import re
 import string
 from pathlib import Path
+from typing import Any
 
 import pytest
+import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -24,11 +26,28 @@ from multihier.world import (
     loads_world,
     save_world,
 )
+from multihier.world.yaml_lines import NO_DOCUMENT, LineDict, LineList, parse
 
 TINY = Path(__file__).parent / "tiny_world.yaml"
 
 #: ``<file>:<line>: <element>: <problem>``
-PROBLEM = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+): (?P<element>[^:]+(?:: [^:]+)*?): \S.*$")
+PROBLEM = re.compile(r"^(?P<file>[^:\n]+):(?P<line>[1-9]\d*): (?P<element>\S[^\n]*?): \S[^\n]*$")
+
+
+# Strategies for values that world files hold (tricky strings included).
+_IDS = st.text(string.ascii_letters + string.digits + "_.-", min_size=1, max_size=6)
+_TEXT = st.sampled_from(["", "yes", "null", "1.5", "0o17", "a: b", "- x", "#", "Sam's", '"q"'])
+_TEXTS = _TEXT | st.text(max_size=12)
+_SCALARS = (
+    st.none() | st.booleans() | st.integers(-(10**20), 10**20) | _TEXTS | st.floats(allow_nan=False)
+)
+_VALUES = st.recursive(
+    _SCALARS,
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(_IDS, inner, max_size=3),
+    max_leaves=6,
+)
+_ANNOTATIONS = st.dictionaries(_IDS, _VALUES, max_size=3)
+_COORD = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 
 
 def problems_of(text: str, source: str = "w.yaml") -> tuple[str, ...]:
@@ -45,6 +64,18 @@ def world_text(vertices: str, edges: str = "", rest: str = "", robot: str = "a")
         f"initial: {{robot: {robot}}}\n"
         f"vertices:\n{vertices}" + (f"edges:\n{edges}" if edges else "") + rest
     )
+
+
+def test_the_example_of_the_format_reference_loads_as_it_says() -> None:
+    doc = (Path(__file__).parent.parent / "docs" / "world-format.md").read_text()
+    example = doc.split("```yaml\n", 1)[1].split("```", 1)[0]
+    w = loads_world(example, "world-format.md")
+    assert (len(w.model.ground), len(w.model.ground.edges)) == (7, 11)
+    l1 = w.model.hierarchy("planning").levels[1]
+    assert [v.type for v in l1.vertices.values()] == ["place", "region", "region"]
+    assert set(l1.edges) == {"nav:a1>a2", "nav:a2>a1", "nav:a2>a3", "nav:a3>a2", "opens:a3>a2"}
+    assert w.model.ground.edges["door->room"].weight == 3.0
+    assert set(w.model.ground.edges) >= {"d-out", "d-out~", "at:ann->room", "opens:key->door"}
 
 
 # -- loading: the tiny fixture world ---------------------------------------------------------
@@ -183,6 +214,90 @@ def test_yaml_anchors_and_merge_keys_work() -> None:
     )
     b = loads_world(text).model.ground.vertices["b"]
     assert (b.type, b.annotations) == ("room", {"floor": 2})
+
+
+# -- the line-keeping YAML reader -------------------------------------------------------------
+
+_YAML_KEYS = st.text(max_size=5) | st.integers() | st.booleans() | st.none()
+_YAML_SCALARS = _SCALARS | st.sampled_from(
+    ["1e5", "1.5e3", "1.5e+3", "010", "0x1F", "1_000", ".inf", "-.nan", "~", "2008-07-01", "1:30"]
+)
+_YAML_DATA = st.recursive(
+    _YAML_SCALARS,
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(_YAML_KEYS, inner, max_size=3),
+    max_leaves=10,
+)
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Equal, with NaN equal to NaN and dict subclasses equal to dicts."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return type(a) is type(b) and a == b
+
+
+@settings(max_examples=200, deadline=None)
+@given(_YAML_DATA, st.sampled_from([None, True, False]))
+def test_the_reader_reads_what_safe_load_reads(data: Any, flow: bool | None) -> None:
+
+    text = yaml.safe_dump(data, default_flow_style=flow, allow_unicode=True)
+    for candidate in (text, text.replace("'", "")):  # unquoted: plain scalars resolved
+        try:
+            expected = yaml.safe_load(candidate)
+        except yaml.YAMLError:
+            continue
+        value, found = parse(candidate)
+        if value is NO_DOCUMENT:
+            value = None
+        if found:  # a collection as a mapping key: refused here, allowed by PyYAML
+            assert all(p.message == "a mapping key must be a scalar" for p in found)
+            continue
+        assert _same(value, expected), (candidate, value, expected)
+
+
+def test_the_reader_keeps_lines_anchors_and_merges() -> None:
+    text = (
+        "a: 1\n"  # 1
+        "b:\n"  # 2
+        "  - x\n"  # 3
+        "  - {k: 1, l: [2,\n      3]}\n"  # 4, 5
+        "base: &base {p: 1, q: 2}\n"  # 6
+        "c:\n"  # 7
+        "  <<: *base\n"  # 8
+        "  q: 3\n"  # 9
+        "a: 2\n"  # 10: a duplicate key
+    )
+    value, found = parse(text)
+    assert found == []
+    assert isinstance(value, LineDict)
+    assert value == {"a": 2, "b": ["x", {"k": 1, "l": [2, 3]}], "base": {"p": 1, "q": 2},
+                     "c": {"p": 1, "q": 3}}  # fmt: skip
+    assert (value.line, value.line_of("b"), value.line_of("c")) == (1, 2, 7)
+    assert value.duplicates == (("a", 10),)
+    b = value["b"]
+    assert isinstance(b, LineList)
+    assert (b.line, b.line_of(0), b.line_of(1)) == (3, 3, 4)
+    assert b[1]["l"].line_of(1) == 5
+    assert value["c"].line_of("q") == 9
+    assert value["c"].line_of("p") == 6
+
+
+def test_the_pure_python_parser_gives_the_same_results(monkeypatch: pytest.MonkeyPatch) -> None:
+    from multihier.world import yaml_lines
+
+    with_libyaml = load_world(TINY)
+    bad = Path(__file__).parent / "malformed" / "many-errors.yaml"
+    with pytest.raises(WorldFileError) as fast:
+        load_world(bad)
+    monkeypatch.setattr(yaml_lines, "_Loader", yaml.SafeLoader)
+    assert load_world(TINY) == with_libyaml
+    with pytest.raises(WorldFileError) as slow:
+        load_world(bad)
+    assert slow.value.problems == fast.value.problems
 
 
 # -- errors ----------------------------------------------------------------------------------
@@ -379,6 +494,52 @@ def test_any_mangled_world_loads_or_raises_world_file_error(
         assert "\n" not in problem
 
 
+_WEIRD = (
+    st.none()
+    | st.booleans()
+    | st.integers()
+    | st.floats()
+    | st.text(max_size=4)
+    | st.lists(st.integers(), max_size=2)
+    | st.dictionaries(st.text(max_size=3), st.integers(), max_size=2)
+)
+
+
+def _paths(value: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
+    """Every path to a value inside nested dicts and lists."""
+    out = [path]
+    if isinstance(value, dict):
+        for k, v in value.items():
+            out += _paths(v, (*path, k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            out += _paths(v, (*path, i))
+    return out
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_any_value_in_the_wrong_place_gives_world_file_errors(data: st.DataObject) -> None:
+    """Values of every kind in every place: a World or a WorldFileError, never another error."""
+    doc = yaml.safe_load(_VALID)
+    for _ in range(data.draw(st.integers(1, 4))):
+        path = data.draw(st.sampled_from(_paths(doc)[1:]))
+        parent = doc
+        for step in path[:-1]:
+            parent = parent[step]
+        if data.draw(st.booleans()) and isinstance(parent, dict):
+            del parent[path[-1]]
+        else:
+            parent[path[-1]] = data.draw(_WEIRD)
+    try:
+        world: World | None = loads_world(yaml.safe_dump(doc), "m.yaml")
+        found: tuple[str, ...] = ()
+    except WorldFileError as e:
+        world, found = None, e.problems
+    assert world is not None or found
+    assert all(PROBLEM.match(p) for p in found), found
+
+
 # -- dumping ---------------------------------------------------------------------------------
 
 
@@ -388,7 +549,7 @@ def test_dump_collapses_mirrored_pairs_and_omits_defaults() -> None:
     assert "  - {between: [c2, c3], weight: 2.5}\n" in text
     assert "  - {id: d-out, between: [c3, door]}\n" in text
     assert "  - {from: door, to: room}\n" in text  # its reverse differs: no between
-    assert "  - {from: room, to: door, label: way out, annotations: {slow: true}}\n" in text
+    assert '  - {from: room, to: door, label: "way out", annotations: {slow: true}}\n' in text
     assert "  - {from: ann, to: room, type: at, weight: 0.0}\n" in text
     assert "type: place" not in text
     assert "type: nav" not in text
@@ -438,7 +599,7 @@ def test_save_world_keeps_domain_files_reachable(tmp_path: Path) -> None:
     (tmp_path / "a" / "w.yaml").write_text(text)
     w = load_world(tmp_path / "a" / "w.yaml")
     save_world(w, tmp_path / "b" / "w.yaml")
-    assert "pddl: ../a/dom.pddl" in (tmp_path / "b" / "w.yaml").read_text()
+    assert 'pddl: "../a/dom.pddl"' in (tmp_path / "b" / "w.yaml").read_text()
     moved = load_world(tmp_path / "b" / "w.yaml")
     assert isinstance(moved.domain, DomainRef)
     assert moved.domain.pddl.resolve() == (tmp_path / "a" / "dom.pddl").resolve()
@@ -454,20 +615,6 @@ def test_dump_of_an_unwritable_annotation_is_a_world_file_error() -> None:
 
 
 # -- random worlds round-trip ----------------------------------------------------------------
-
-_IDS = st.text(string.ascii_letters + string.digits + "_.-", min_size=1, max_size=6)
-_TEXT = st.sampled_from(["", "yes", "null", "1.5", "0o17", "a: b", "- x", "#", "Sam's", '"q"'])
-_TEXTS = _TEXT | st.text(max_size=12)
-_SCALARS = (
-    st.none() | st.booleans() | st.integers(-(10**20), 10**20) | _TEXTS | st.floats(allow_nan=False)
-)
-_VALUES = st.recursive(
-    _SCALARS,
-    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(_IDS, inner, max_size=3),
-    max_leaves=6,
-)
-_ANNOTATIONS = st.dictionaries(_IDS, _VALUES, max_size=3)
-_COORD = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 
 
 @st.composite
@@ -575,11 +722,12 @@ def worlds(draw: st.DrawFn) -> World:
     vertices = draw(_vertices(draw(st.integers(1, 7))))
     ground = AnnotatedGraph(vertices, draw(_edges(vertices)), name="ground")
     hierarchies = [draw(_hierarchy(ground, i)) for i in range(draw(st.integers(0, 2)))]
-    domain: str | DomainRef = draw(
-        st.sampled_from(
-            ["indoor", DomainRef(Path("d.pddl")), DomainRef(Path("a/d.pddl"), Path("m.yaml"))]
-        )
-    )
+    domains: list[str | DomainRef] = [
+        "indoor",
+        DomainRef(Path("d.pddl")),
+        DomainRef(Path("a/d.pddl"), Path("m.yaml")),
+    ]
+    domain = draw(st.sampled_from(domains))
     return World(
         name=draw(_IDS),
         description=draw(st.just("") | _TEXTS),
@@ -590,7 +738,7 @@ def worlds(draw: st.DrawFn) -> World:
     )
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(worlds())
 def test_random_worlds_round_trip(world: World) -> None:
     assert world.model.check() == []

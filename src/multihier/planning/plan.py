@@ -139,7 +139,7 @@ class Plan:
         return " ".join(str(a) for a in self.actions) if self.actions else "{}"
 
 
-# -- ActionUp / PlanUp -------------------------------------------------------------------------
+# -- ActionUp / PlanUp -----------------------------------------------------------------------------
 
 
 def operator_predicates(name: str, operators: OperatorTable) -> frozenset[str]:
@@ -220,7 +220,7 @@ def plan_up(plan: Plan, sa: StateAbstractionLike, operators: OperatorTable) -> P
     return Plan(tuple(out))
 
 
-# -- ActionDown / PlanDown ---------------------------------------------------------------------
+# -- ActionDown / PlanDown -------------------------------------------------------------------------
 
 
 def _options(
@@ -248,14 +248,11 @@ def _options(
     return options
 
 
-def _combinations(
-    symbols: Sequence[str], options: Mapping[str, tuple[str, ...]]
-) -> Iterator[tuple[str, ...]]:
-    """Every refinement of ``symbols`` choosing one option per distinct symbol."""
+def _substitutions(options: Mapping[str, tuple[str, ...]]) -> Iterator[dict[str, str]]:
+    """Every choice of one option per symbol, as a map from each symbol to its choice."""
     distinct = list(options)
     for choice in itertools.product(*(options[s] for s in distinct)):
-        chosen = dict(zip(distinct, choice, strict=True))
-        yield tuple(chosen[s] for s in symbols)
+        yield dict(zip(distinct, choice, strict=True))
 
 
 def action_down(
@@ -270,7 +267,9 @@ def action_down(
     :class:`AbstractionError` for a parameter without subsymbols.
     """
     options = _options(action.args, sa, allowed, lambda j: f"parameter {j + 1} of {action}")
-    return frozenset(Action(action.name, args) for args in _combinations(action.args, options))
+    return frozenset(
+        Action(action.name, tuple(m[s] for s in action.args)) for m in _substitutions(options)
+    )
 
 
 def _flat(plan: Plan) -> tuple[list[str], list[tuple[int, int]]]:
@@ -312,18 +311,10 @@ def iter_plan_down(
     """PlanDown, lazily and without repetition, in a fixed order (refinements sorted by id).
     Symbols without subsymbols raise :class:`AbstractionError` at the call, not on iteration."""
     options = plan_refinements(plan, sa, allowed=allowed)
-    symbols, _ = _flat(plan)
-    arities = [len(a.args) for a in plan.actions]
-    names = [a.name for a in plan.actions]
 
     def generate() -> Iterator[Plan]:
-        for flat in _combinations(symbols, options):
-            actions = []
-            start = 0
-            for name, n in zip(names, arities, strict=True):
-                actions.append(Action(name, flat[start : start + n]))
-                start += n
-            yield Plan(tuple(actions))
+        for m in _substitutions(options):
+            yield Plan(tuple(Action(a.name, tuple(m[s] for s in a.args)) for a in plan.actions))
 
     return generate()
 

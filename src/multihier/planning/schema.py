@@ -130,7 +130,7 @@ class PlanSchema:
         return " ".join(str(a) for a in self.actions) if self.actions else "{}"
 
 
-# -- expansion and compression -----------------------------------------------------------------
+# -- expansion and compression ---------------------------------------------------------------------
 
 Shape = tuple[tuple[str, int], ...]
 """Action names and arities of a plan: the plans of one schema share it."""
@@ -214,7 +214,7 @@ def compress(plans: Iterable[Plan]) -> tuple[PlanSchema, ...]:
     return tuple(sorted(out, key=_key))
 
 
-# -- schemas and the abstraction ---------------------------------------------------------------
+# -- schemas and the abstraction -------------------------------------------------------------------
 
 
 def plan_down_schema(

@@ -35,49 +35,14 @@ from multihier.world.world import (
     default_weight,
     reverse_edge_id,
 )
-
-
-class _Flow(dict[str, Any]):
-    """A mapping written on one line: ``{id: h1, at: [0.0, 2.5]}``."""
-
-
-class _Dumper(yaml.SafeDumper):
-    """The safe dumper, indenting lists inside mappings the way the format's examples do."""
-
-    def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:  # noqa: ARG002 - the dumper's signature; lists are never indentless here
-        super().increase_indent(flow, False)
-
-
-class _FlowList(list[Any]):
-    """A list written on one line: ``["(holding key4)"]``."""
-
-
-def _represent_flow(dumper: yaml.SafeDumper, data: _Flow) -> yaml.Node:
-    return dumper.represent_mapping("tag:yaml.org,2002:map", data, flow_style=True)
-
-
-def _represent_flow_list(dumper: yaml.SafeDumper, data: _FlowList) -> yaml.Node:
-    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
-
-
-# Characters that YAML reads as line breaks (or a byte-order mark) but that PyYAML, allowed to
-# write Unicode, would write as they are, in plain or single-quoted style, where reading folds
-# them: strings holding one are written double-quoted, where they are escaped.
-_READ_AS_BREAKS = frozenset("\x85\u2028\u2029\ufeff")
-
-
-def _represent_str(dumper: yaml.SafeDumper, data: str) -> yaml.Node:
-    style = '"' if not _READ_AS_BREAKS.isdisjoint(data) else None
-    return dumper.represent_scalar("tag:yaml.org,2002:str", data, style=style)
-
-
-_Dumper.add_representer(_Flow, _represent_flow)
-_Dumper.add_representer(_FlowList, _represent_flow_list)
-_Dumper.add_representer(str, _represent_str)
+from multihier.world.yaml_text import flow, scalar
 
 
 def dump_world(world: World) -> str:
-    """The text of ``world`` as a world file; domain paths are written as held."""
+    """The text of ``world`` as a world file; domain paths are written as held.
+
+    Raises :class:`WorldFileError` when an annotation holds a value YAML cannot write.
+    """
     return _dump(world, world.domain)
 
 
@@ -109,59 +74,56 @@ def _relative(target: Path, folder: Path) -> Path:
 
 
 def _dump(world: World, domain: str | DomainRef) -> str:
-    doc: dict[str, Any] = {"format": FORMAT, "name": world.name}
-    if world.description:
-        doc["description"] = world.description
-    if isinstance(domain, DomainRef):
-        ref: dict[str, Any] = {"pddl": domain.pddl.as_posix()}
-        if domain.mapping is not None:
-            ref["mapping"] = domain.mapping.as_posix()
-        doc["domain"] = ref
-    else:
-        doc["domain"] = domain
-    initial: dict[str, Any] = {"robot": world.robot}
-    if world.facts:
-        initial["facts"] = _FlowList(world.facts)
-    doc["initial"] = initial
-    ground = world.model.ground
-    doc["vertices"] = [_vertex(v) for v in ground.vertices.values()]
-    doc["edges"] = _edges(ground)
-    hierarchies = [_hierarchy(h) for h in world.model.hierarchies.values()]
-    if hierarchies:
-        doc["hierarchies"] = hierarchies
     try:
-        return yaml.dump(
-            doc, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100, indent=2
-        )
+        return "\n".join(_lines(world, domain)) + "\n"
     except yaml.YAMLError as e:
+        reason = " ".join(str(e).split())
         raise WorldFileError(
-            [f"world {world.name!r}: holds a value YAML cannot write: {e}"]
+            [f"world {world.name!r}: holds a value YAML cannot write: {reason}"]
         ) from None
 
 
-def _plain(value: Any) -> Any:
-    """Annotation values as YAML-writable data: mappings as dicts, tuples as lists."""
-    if isinstance(value, Mapping):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    return value
+def _lines(world: World, domain: str | DomainRef) -> list[str]:
+    out = [f"format: {FORMAT}", f"name: {scalar(world.name)}"]
+    if world.description:
+        out.append(f"description: {scalar(world.description)}")
+    if isinstance(domain, DomainRef):
+        ref: dict[str, str] = {"pddl": domain.pddl.as_posix()}
+        if domain.mapping is not None:
+            ref["mapping"] = domain.mapping.as_posix()
+        out.append(f"domain: {flow(ref)}")
+    else:
+        out.append(f"domain: {scalar(domain)}")
+    out += ["initial:", f"  robot: {scalar(world.robot)}"]
+    if world.facts:
+        out.append(f"  facts: {flow(world.facts)}")
+    ground = world.model.ground
+    out.append("vertices:")
+    out += [f"  - {flow(_vertex(v))}" for v in ground.vertices.values()]
+    if ground.edges:
+        out.append("edges:")
+        out += [f"  - {flow(entry)}" for entry in _edges(ground)]
+    if world.model.hierarchies:
+        out.append("hierarchies:")
+        for h in world.model.hierarchies.values():
+            out += _hierarchy(h)
+    return out
 
 
-def _vertex(v: Vertex) -> _Flow:
-    out = _Flow(id=v.id)
+def _vertex(v: Vertex) -> dict[str, Any]:
+    out: dict[str, Any] = {"id": v.id}
     if v.type != DEFAULT_VERTEX_TYPE:
         out["type"] = v.type
     if v.label is not None:
         out["label"] = v.label
     if v.position is not None:
-        out["at"] = list(v.position)
+        out["at"] = v.position
     if v.annotations:
-        out["annotations"] = _plain(v.annotations)
+        out["annotations"] = v.annotations
     return out
 
 
-def _edges(ground: AnnotatedGraph) -> list[_Flow]:
+def _edges(ground: AnnotatedGraph) -> list[dict[str, Any]]:
     positions = {vid: v.position for vid, v in ground.vertices.items()}
     edges = ground.edges
     written: set[str] = set()
@@ -170,16 +132,14 @@ def _edges(ground: AnnotatedGraph) -> list[_Flow]:
         if e.id in written:
             continue
         written.add(e.id)
-        entry = _Flow()
+        entry: dict[str, Any] = {}
+        if e.id != default_edge_id(e.type, e.ini, e.ter):
+            entry["id"] = e.id
         twin = _twin(e, edges)
         if twin is not None and twin.id not in written:
             written.add(twin.id)
-            if e.id != default_edge_id(e.type, e.ini, e.ter):
-                entry["id"] = e.id
-            entry["between"] = [e.ini, e.ter]
+            entry["between"] = (e.ini, e.ter)
         else:
-            if e.id != default_edge_id(e.type, e.ini, e.ter):
-                entry["id"] = e.id
             entry["from"] = e.ini
             entry["to"] = e.ter
         if e.type != DEFAULT_EDGE_TYPE:
@@ -189,7 +149,7 @@ def _edges(ground: AnnotatedGraph) -> list[_Flow]:
         if e.label is not None:
             entry["label"] = e.label
         if e.annotations:
-            entry["annotations"] = _plain(e.annotations)
+            entry["annotations"] = e.annotations
         out.append(entry)
     return out
 
@@ -212,21 +172,21 @@ def _twin(e: Edge, edges: Mapping[str, Edge]) -> Edge | None:
     return twin
 
 
-def _hierarchy(h: Hierarchy) -> dict[str, Any]:
-    out: dict[str, Any] = {"name": h.name, "kind": h.kind.value}
+def _hierarchy(h: Hierarchy) -> list[str]:
+    out = [f"  - name: {scalar(h.name)}", f"    kind: {h.kind.value}"]
     if h.owner is not None:
-        out["owner"] = h.owner
+        out.append(f"    owner: {scalar(h.owner)}")
     if h.ground_labels:
-        out["ground_labels"] = dict(h.ground_labels)
-    levels = []
+        out.append("    ground_labels:")
+        out += [f"      {scalar(v)}: {scalar(label)}" for v, label in h.ground_labels.items()]
+    out.append("    levels:" if h.abstractions else "    levels: []")
     for i, a in enumerate(h.abstractions, start=1):
-        level: dict[str, Any] = {"name": h.level_names[i], "groups": _groups(a)}
-        levels.append(level)
-    out["levels"] = levels
+        out += [f"      - name: {scalar(h.level_names[i])}", "        groups:"]
+        out += [f"          - {flow(g)}" for g in _groups(a)]
     return out
 
 
-def _groups(a: Abstraction) -> list[_Flow]:
+def _groups(a: Abstraction) -> list[dict[str, Any]]:
     # ν keeps the order in which the groups listed their members; the mean position of a
     # group depends on that order (floating-point sums), so it is kept.
     members: dict[str, list[str]] = {b: [] for b in a.upper.vertices}
@@ -235,7 +195,7 @@ def _groups(a: Abstraction) -> list[_Flow]:
     out = []
     for b, subs in members.items():
         v = a.upper.vertices[b]
-        g = _Flow(id=b)
+        g: dict[str, Any] = {"id": b}
         if v.label is not None:
             g["label"] = v.label
         sub_types = {a.lower.vertices[s].type for s in subs}
@@ -244,6 +204,6 @@ def _groups(a: Abstraction) -> list[_Flow]:
             g["type"] = v.type
         g["members"] = subs
         if v.annotations:
-            g["annotations"] = _plain(v.annotations)
+            g["annotations"] = v.annotations
         out.append(g)
     return out

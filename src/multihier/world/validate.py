@@ -51,7 +51,10 @@ class _Validator(GroundChecker, HierarchyChecker):
             self.p.add(line, "world", f"a world file must hold a mapping, got {describe(doc)}")
             spec.ground_ok = False
             return spec
-        self.keys(doc, "world", TOP_KEYS, ("format", "name", "initial", "vertices"))
+        if not self.keys(doc, "world", TOP_KEYS, ("format", "name", "initial", "vertices")):
+            # A misspelt key leaves a part of the file unread: checking the model of the rest
+            # (is it connected?) would only report what follows from that.
+            spec.ground_ok = False
         fmt = doc.get("format")
         if "format" in doc and fmt != FORMAT:
             self.p.add(doc.line_of("format"), "format", f"expected {FORMAT!r}, got {fmt!r}")

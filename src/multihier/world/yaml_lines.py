@@ -68,14 +68,16 @@ class _Anything:
 class LineDict(dict[Any, Any]):
     """A YAML mapping that remembers the line it starts on and the line of each key."""
 
-    __slots__ = ("_key_lines", "duplicates", "line")
+    # Only ``line`` is set on every mapping; the rest keep their class defaults unless needed
+    # (most mappings of a large world are written on one line, without a duplicate key).
+    __slots__ = ("__dict__", "line")
+    #: Keys given more than once, with the line of each repetition.
+    duplicates: tuple[tuple[Any, int], ...] = ()
+    #: The lines of the keys that are not on the mapping's own line.
+    _key_lines: dict[Any, int] | None = None
 
     def __init__(self, line: int) -> None:
         self.line = line
-        # Only keys on another line than the mapping's own are stored: most mappings of a
-        # large world are written on one line.
-        self._key_lines: dict[Any, int] | None = None
-        self.duplicates: tuple[tuple[Any, int], ...] = ()
 
     def line_of(self, key: Any) -> int:
         """The line of ``key``, or the mapping's own line when the key is absent."""
@@ -93,11 +95,12 @@ class LineDict(dict[Any, Any]):
 class LineList(list[Any]):
     """A YAML sequence that remembers the line it starts on and the line of each item."""
 
-    __slots__ = ("_item_lines", "line")
+    __slots__ = ("__dict__", "line")
+    #: The line of each item, unless all are on the list's own line.
+    _item_lines: list[int] | None = None
 
     def __init__(self, line: int) -> None:
         self.line = line
-        self._item_lines: list[int] | None = None
 
     def line_of(self, index: int) -> int:
         """The line of item ``index``."""
@@ -157,19 +160,6 @@ _SKIP: Any = object()  # the key was refused: drop its value
 _MERGE_KEY: Any = object()  # the key is ``<<``: its value is merged in
 
 
-class _Frame:
-    """A collection being filled: a mapping (with its pending key) or a list."""
-
-    __slots__ = ("container", "key", "key_line", "lines", "merges")
-
-    def __init__(self, container: LineDict | LineList) -> None:
-        self.container = container
-        self.key: Any = _NO_KEY
-        self.key_line = 0
-        self.lines: list[int] = []
-        self.merges: list[tuple[Any, Event]] = []
-
-
 class _Reader:
     """Assembles the values of one document from the events of PyYAML's parser."""
 
@@ -179,10 +169,12 @@ class _Reader:
         self.problems: list[YamlProblem] = []
         # The resolver's implicit resolvers, by the first character of a plain scalar; a
         # plain scalar whose first character has none (and no wildcard applies) is a string.
-        self._implicit: dict[Any, list[tuple[str, Any]]] = loader.yaml_implicit_resolvers
-        self._wildcard = self._implicit.get(None, [])
+        implicit: dict[Any, list[tuple[str, Any]]] = loader.yaml_implicit_resolvers
+        wildcard = implicit.get(None, [])
+        self._resolvers = {c: rs + wildcard for c, rs in implicit.items() if c is not None}
+        self._wildcard = wildcard
         self._first: frozenset[Any] | _Anything = (
-            _Anything() if self._wildcard else frozenset(self._implicit)
+            _Anything() if wildcard else frozenset(self._resolvers)
         )
 
     def document(self) -> Any:
@@ -201,17 +193,23 @@ class _Reader:
         return value
 
     def _root(self) -> Any:  # noqa: PLR0915 - the hot loop of reading, kept flat
-        # One pass over the events, with the innermost collection and the event classes in
-        # local variables: this loop runs once per event, millions of times for a large world.
+        # One pass over the events. The collection being filled, its pending key and the
+        # lines of its items are local variables, and the suspended outer collections sit on
+        # a stack of tuples: this loop runs once per event, millions of times for a large
+        # world, so it makes no method call or object beyond the values themselves.
         get: Callable[[], Any] = self._loader.get_event
         scalar_event, alias_event = ScalarEvent, AliasEvent
         map_start, seq_start = MappingStartEvent, SequenceStartEvent
         map_end, seq_end = MappingEndEvent, SequenceEndEvent
-        first_chars, no_key, line_list = self._first, _NO_KEY, LineList
-        stack: list[_Frame] = []
-        top: _Frame | None = None
-        container: Any = None
+        first_chars, no_key = self._first, _NO_KEY
+        new_dict, new_list = dict.__new__, list.__new__
+        stack: list[tuple[Any, ...]] = []
+        container: Any = None  # the collection being filled (None: none yet)
         in_list = False
+        key: Any = no_key  # a mapping's key that awaits its value
+        key_line = 0
+        lines: list[int] = []  # a list's item lines
+        merges: list[tuple[Any, Any]] | None = None  # a mapping's ``<<`` values
         while True:
             ev = get()
             cls = type(ev)
@@ -225,30 +223,34 @@ class _Reader:
                     self._anchor(ev.anchor, value, ev)
                 line = ev.start_mark.line + 1
             elif cls is map_end or cls is seq_end:
-                assert top is not None
-                value = self._finish(top)
-                line = container.line
+                value = container
+                line = value.line
                 tag = _STR
-                stack.pop()
+                if in_list:
+                    if lines and (lines[0] != line or lines[-1] != line):
+                        value._item_lines = lines
+                elif merges:
+                    self._merge(value, merges)
                 if not stack:
                     return value
-                top = stack[-1]
-                container = top.container
-                in_list = type(container) is line_list
+                container, in_list, key, key_line, lines, merges = stack.pop()
             elif cls is map_start or cls is seq_start:
                 line = ev.start_mark.line + 1
+                if ev.tag is not None:
+                    self._collection_tag(ev, _MAP if cls is map_start else _SEQ)
+                if container is not None:
+                    stack.append((container, in_list, key, key_line, lines, merges))
                 if cls is map_start:
-                    self._collection_tag(ev, _MAP)
-                    container = LineDict(line)
+                    container = new_dict(LineDict)
                     in_list = False
+                    key, merges = no_key, None
                 else:
-                    self._collection_tag(ev, _SEQ)
-                    container = line_list(line)
+                    container = new_list(LineList)
                     in_list = True
+                    lines = []
+                container.line = line
                 if ev.anchor is not None:
                     self._anchor(ev.anchor, container, ev)
-                top = _Frame(container)
-                stack.append(top)
                 continue
             elif cls is alias_event:
                 if ev.anchor not in self._anchors:
@@ -258,58 +260,46 @@ class _Reader:
                 tag = _STR
             else:  # pragma: no cover - the parser emits no other event inside a document
                 raise _Error(f"unexpected {cls.__name__}", ev)
-            if top is None:
+            # ``value`` (on ``line``) goes into the collection being filled.
+            if container is None:
                 return value
             if in_list:
                 container.append(value)
-                top.lines.append(line)
-                continue
-            key = top.key
-            if key is no_key:
-                top.key_line = line
+                lines.append(line)
+            elif key is no_key:
+                key_line = line
                 if tag == _MERGE:
-                    top.key = _MERGE_KEY
+                    key = _MERGE_KEY
                 elif isinstance(value, list | dict | set):
                     self.problems.append(YamlProblem(line, "a mapping key must be a scalar"))
-                    top.key = _SKIP
+                    key = _SKIP
                 else:
-                    top.key = value
-                continue
-            top.key = no_key
-            if key is _SKIP:
-                continue
-            if key is _MERGE_KEY:
-                top.merges.append((value, ev))
-                continue
-            if key in container:
-                container.duplicates += ((key, top.key_line),)
-            container[key] = value
-            if top.key_line != container.line:
-                container._set_line(key, top.key_line)
+                    key = value
+            else:
+                if key is _MERGE_KEY:
+                    merges = [*(merges or []), (value, ev)]
+                elif key is not _SKIP:
+                    if key in container:
+                        container.duplicates += ((key, key_line),)
+                    container[key] = value
+                    if key_line != container.line:
+                        container._set_line(key, key_line)
+                key = no_key
 
-    def _finish(self, frame: _Frame) -> Any:
-        out = frame.container
-        if type(out) is LineList:
-            lines = frame.lines
-            if lines and (lines[0] != out.line or lines[-1] != out.line):
-                out._item_lines = lines
-            return out
-        assert type(out) is LineDict
-        if frame.merges:
-            # As PyYAML merges: the merged mappings in order, then the mapping's own keys.
-            own = dict(out)
-            out.clear()
-            for value, ev in frame.merges:
-                sources = value if isinstance(value, list) else [value]
-                for source in sources:
-                    if not isinstance(source, dict):
-                        raise _Error("expected a mapping or list of mappings for merging (<<)", ev)
-                    for k, v in source.items():
-                        out[k] = v
-                        if isinstance(source, LineDict):
-                            out._set_line(k, source.line_of(k))
-            out.update(own)
-        return out
+    def _merge(self, out: LineDict, merges: list[tuple[Any, Any]]) -> None:
+        """Merge ``<<`` values into ``out`` as PyYAML does: them in order, then its own keys."""
+        own = dict(out)
+        out.clear()
+        for value, ev in merges:
+            sources = value if isinstance(value, list) else [value]
+            for source in sources:
+                if not isinstance(source, dict):
+                    raise _Error("expected a mapping or list of mappings for merging (<<)", ev)
+                for k, v in source.items():
+                    out[k] = v
+                    if isinstance(source, LineDict):
+                        out._set_line(k, source.line_of(k))
+        out.update(own)
 
     def _anchor(self, anchor: str, value: Any, ev: Event) -> None:
         if anchor in self._anchors:
@@ -318,7 +308,7 @@ class _Reader:
 
     def _collection_tag(self, ev: Any, default: str) -> None:
         tag = ev.tag
-        if tag is not None and tag not in ("!", default):
+        if tag not in ("!", default):
             raise _Error(f"the tag {tag!r} is not supported in a world file", ev)
 
     def _scalar(self, ev: Any) -> tuple[Any, str]:
@@ -328,7 +318,7 @@ class _Reader:
         if tag is None or tag == "!":
             tag = _STR
             if ev.implicit[0]:
-                for candidate, regexp in self._implicit.get(text[:1], []) + self._wildcard:
+                for candidate, regexp in self._resolvers.get(text[:1], self._wildcard):
                     if regexp.match(text):
                         tag = candidate
                         break
@@ -339,7 +329,12 @@ class _Reader:
         try:
             if tag == _FLOAT and _DECIMAL.issuperset(text) and "." in text:
                 return float(text), tag
-            if tag == _INT and _DIGITS.issuperset(text) and (text == "0" or text[0] != "0"):
+            if (
+                tag == _INT
+                and text
+                and _DIGITS.issuperset(text)
+                and (text == "0" or text[0] != "0")
+            ):
                 return int(text), tag
         except ValueError:
             pass
@@ -348,8 +343,9 @@ class _Reader:
             return self._loader.construct_object(node, deep=True), tag
         except yaml.MarkedYAMLError:
             raise
-        except (yaml.YAMLError, ValueError, TypeError, OverflowError) as e:
-            raise _Error(f"cannot read {text!r} as {tag}: {e}", ev) from None
+        except Exception as e:  # PyYAML's constructors fail in many ways on bad tagged values
+            reason = str(e) or type(e).__name__
+            raise _Error(f"cannot read {text!r} as {tag}: {reason}", ev) from None
 
 
 def _marked(e: yaml.MarkedYAMLError) -> YamlProblem:

@@ -42,7 +42,8 @@ vertices:
   # Sam's Office (north)
   - {id: l1, label: "Sam's Office Entrance A", at: [-11.0, 17.0]}
   - {id: l3, label: "Sam's desk", at: [4.0, 18.0]}
-  - {id: l2, label: "Sam's Office Entrance B", at: [11.0, 17.0]}
+  # "go to Sam's Office" means its Entrance B, as in the text (goal: the place one goes to)
+  - {id: l2, label: "Sam's Office Entrance B", at: [11.0, 17.0], annotations: {goal: true}}
 
 edges:
   # Hall

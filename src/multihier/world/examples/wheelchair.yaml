@@ -74,7 +74,7 @@ vertices:
   - {id: d18, type: door, label: "door of office 18", at: [6.0, -1.5], annotations: {state: open}}
   - {id: r18, label: "office 18", at: [6.0, -5.0]}
   # the desk in office 9, the KeyBox, people and keys
-  - {id: desk, label: "Desk", at: [-7.0, 7.0]}
+  - {id: desk, label: "Desk", at: [-7.0, 7.0], annotations: {goal: true}}
   - {id: keybox, type: keybox, label: "KeyBox", at: [-6.0, 19.0]}
   - {id: key4, type: key, label: "key4", at: [-6.0, 19.0]}
   - {id: peter, type: person, label: "Peter", at: [27.5, 41.5]}
@@ -218,18 +218,18 @@ hierarchies:
     levels:
       - name: L1
         groups:
-          - {id: room1, label: "Room 1", members: [d1, r1, peter, key3]}
+          - {id: room1, label: "Room 1", members: [d1, r1]}
           - {id: room2, label: "Room 2", members: [d2, r2]}
           - {id: room3, label: "Room 3", members: [d3, r3]}
           - {id: room4, label: "Room 4", members: [d4, r4]}
           - {id: room5, label: "Room 5", members: [d5, r5]}
           - {id: room6, label: "Room 6", members: [d6, r6]}
-          - {id: room7, label: "Room 7", members: [d7, r7, keybox, key4]}
+          - {id: room7, label: "Room 7", members: [d7, r7]}
           - {id: room8, label: "Room 8", members: [d8, r8]}
           - {id: room9, label: "Room 9", members: [d9, r9, desk]}
           - {id: room10, label: "Room 10", members: [d10, r10]}
-          - {id: room11, label: "Room 11", members: [d11, r11, mark, key2]}
-          - {id: room12, label: "Room 12", members: [d12, r12, mary, key1]}
+          - {id: room11, label: "Room 11", members: [d11, r11]}
+          - {id: room12, label: "Room 12", members: [d12, r12]}
           - {id: room13, label: "Room 13", members: [d13, r13]}
           - {id: room14, label: "Room 14", members: [d14, r14]}
           - {id: room15, label: "Room 15", members: [d15, r15]}
@@ -240,7 +240,15 @@ hierarchies:
           - {id: corridor2, label: "Corridor 2", members: [w4, e9, e8, e7, e6, e5]}
           - {id: corridor3, label: "Corridor 3", members: [w2, e10, door11, e11, e12]}
           - {id: corridor4, label: "Corridor 4", members: [e13, w3, e14, e15, e16, e17, e18]}
+          - {id: obj-peter, label: "Peter", members: [peter]}
+          - {id: obj-key3, label: "key3", members: [key3]}
+          - {id: obj-keybox, label: "KeyBox", members: [keybox]}
+          - {id: obj-key4, label: "key4", members: [key4]}
+          - {id: obj-mark, label: "Mark", members: [mark]}
+          - {id: obj-key2, label: "key2", members: [key2]}
+          - {id: obj-mary, label: "Mary", members: [mary]}
+          - {id: obj-key1, label: "key1", members: [key1]}
       - name: L2
         groups:
-          - {id: west-wing, label: "West Wing", members: [corridor1, corridor2, room1, room2, room3, room4, room5, room6, room7, room8, room9]}
-          - {id: east-wing, label: "East Wing", members: [corridor3, corridor4, room10, room11, room12, room13, room14, room15, room16, room17, room18]}
+          - {id: west-wing, label: "West Wing", members: [corridor1, corridor2, room1, room2, room3, room4, room5, room6, room7, room8, room9, obj-peter, obj-key3, obj-keybox, obj-key4]}
+          - {id: east-wing, label: "East Wing", members: [corridor3, corridor4, room10, room11, room12, room13, room14, room15, room16, room17, room18, obj-mark, obj-key2, obj-mary, obj-key1]}

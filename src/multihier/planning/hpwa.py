@@ -1,0 +1,665 @@
+"""HPWA: hierarchical planning through world abstraction (Sec. II-B).
+
+An embedded classical planner plans at the top (or a chosen) level of a planning hierarchy;
+each lower level is planned only over the refinements of the symbols the plan above mentions,
+down to the ground (or a chosen stop level). :func:`hpwa` returns an :class:`HPWAResult`
+with one :class:`LevelRecord` per level planned; :func:`flat_plan` plans the ground in one
+go through the same pipeline.
+
+**A level's problem.** The ground facts (Ψo of the ground, the robot's place, the world's extra
+facts) are abstracted through κ and τ (:func:`~multihier.planning.state.abstract_state`); the
+navigation facts and costs of a level are Ψo of the level graph (a superedge costs its cheapest
+subedge). Door states: a vertex fact that blocks an operator (``closed``, ``locked``: a
+predicate some operator requires to be false) is carried up to a symbol X only while X is
+*sealed* for it: every navigation edge entering X from outside lands on a vertex of X with that
+fact. A room with its closed door is sealed; a region with corridors is not, and there the fact
+is dropped (optimistic).
+
+**Going down.** The problem one level down holds the subsymbols of every symbol of the plan
+(all action parameters), of the robot's and of the goal's symbols, and the objects they hold.
+When it cannot be solved (unsolvable or out of time), HPWA backtracks, in this order:
+
+1. *widen*: add the level's symbols adjacent to the kept ones and retry (up to 2 rings);
+2. *isolate*: find, by relaxed reachability, the blocking vertices that kept the robot out
+   (a locked door whose key lies outside the region), make them symbols of their own at every
+   level (:func:`~multihier.planning.region.isolate`: the room behind becomes a symbol entered
+   only through its door, so the door's state is carried up exactly) and plan again from the
+   top (up to :data:`MAX_ISOLATION_ROUNDS` times: a key may lie behind another locked door);
+3. *re-plan above*: when the level above was itself planned over part of its level, plan it
+   again over that part widened around the failing region, and refine the union;
+4. *whole level*: plan the whole level;
+5. *flat*: as a last resort, plan the ground in one go.
+
+So HPWA reports UNSOLVABLE only when flat planning does (or when the goal place cannot be
+reached at all on the navigation graph, a planner-free proof). Every final ground plan is
+simulated on the ground problem (:mod:`multihier.planning.validate`) before it is returned.
+
+**Forbidden and allowed vertices** restrict the ground before anything and the hierarchy with
+it (:mod:`multihier.planning.region`, cached); symbols of other hierarchies are turned into
+ground vertices with :func:`~multihier.planning.region.ground_of`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Collection, Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
+
+from multihier.errors import HierarchyError, UnknownSymbolError
+from multihier.model.graph import AnnotatedGraph
+from multihier.planning.domain import Domain, resolve_domain
+from multihier.planning.levels import Levels, moves_need_relation, reachable_from
+from multihier.planning.plan import Action, Plan
+from multihier.planning.planners import Planner, PlannerResult, PlannerStatus, get_planner
+from multihier.planning.problem import PlanningProblem, build_problem, check_facts, parse_goal
+from multihier.planning.region import Region, RegionCache, ground_of, object_closure, region
+from multihier.planning.state import Fact
+from multihier.planning.validate import check_plan
+
+__all__ = [
+    "MAX_ISOLATION_ROUNDS",
+    "HPWAResult",
+    "HPWAStatus",
+    "LevelRecord",
+    "flat_plan",
+    "ground_of",
+    "hpwa",
+    "plan_cost",
+]
+
+MAX_ISOLATION_ROUNDS = 4
+"""How many times HPWA isolates blocking vertices and plans again from the top."""
+
+WIDEN_RINGS = 2
+"""How many rings of adjacent symbols a failing region is widened by."""
+
+
+class HPWAStatus(StrEnum):
+    """How an HPWA run ended."""
+
+    SOLVED = "solved"
+    UNSOLVABLE = "unsolvable"
+    TIMEOUT = "timeout"
+    ERROR = "error"
+
+
+@dataclass(frozen=True)
+class LevelRecord:
+    """One level planned: its index, the level's symbols the problem was built over, the
+    number of initial facts, the planner's seconds (all attempts), the level's plan (over the
+    level's vertex ids), the backtracking used to get it (``widen:1``, ``widen:2``,
+    ``isolate:<vertex ids>``, ``replan-above``, ``whole-level``, ``flat``) and the number of
+    planner calls."""
+
+    level: int
+    symbols: frozenset[str]
+    facts: int
+    planner_seconds: float
+    plan: Plan
+    backtracking: tuple[str, ...] = ()
+    attempts: int = 1
+
+
+@dataclass(frozen=True)
+class HPWAResult:
+    """The outcome of :func:`hpwa` or :func:`flat_plan`.
+
+    ``plan`` is over vertex ids of ``level`` (the ground at level 0; None unless solved);
+    ``levels`` one record per level planned, top first; ``cost`` the sum of the navigation
+    weights the plan's moves cost (of the ground edges for a ground plan, of the level's
+    superedges for an abstract one); ``seconds`` the wall time, translation included;
+    ``validated`` whether the plan was simulated on the ground problem and held (abstract plans
+    are not); ``fell_back_flat`` whether the ground was planned in one go as a last resort;
+    ``message`` says why a run failed or what it had to do.
+    """
+
+    status: HPWAStatus
+    plan: Plan | None
+    levels: tuple[LevelRecord, ...]
+    cost: float | None
+    seconds: float
+    planner: str
+    validated: bool
+    fell_back_flat: bool
+    message: str = ""
+    level: int = 0
+    hierarchy: str | None = None
+
+    @property
+    def solved(self) -> bool:
+        """Whether a plan was found."""
+        return self.status is HPWAStatus.SOLVED
+
+
+# -- internal control flow ----------------------------------------------------------------------
+
+
+class _StopError(Exception):
+    """Ends a run early with a status (a timeout, a planner error)."""
+
+    def __init__(self, status: HPWAStatus, message: str) -> None:
+        super().__init__(message)
+        self.status = status
+        self.message = message
+
+
+class _RestartError(Exception):
+    """Plan again from the top with these vertices isolated."""
+
+    def __init__(self, vertices: frozenset[str]) -> None:
+        super().__init__(", ".join(sorted(vertices)))
+        self.vertices = vertices
+
+
+class _FlatError(Exception):
+    """Give up on the hierarchy: plan the ground in one go."""
+
+
+@dataclass
+class _Attempt:
+    problem: PlanningProblem
+    result: PlannerResult
+    plan: Plan | None
+
+
+# -- the public functions -----------------------------------------------------------------------
+
+
+def hpwa(
+    world: Any,
+    goal: Sequence[Fact] | str,
+    *,
+    hierarchy: str = "planning",
+    planner: str | Planner = "fast-downward",
+    top_level: int | None = None,
+    stop_level: int = 0,
+    forbidden: Collection[str] = frozenset(),
+    allowed: Collection[str] | None = None,
+    timeout: float = 30.0,
+    cache: RegionCache | None = None,
+) -> HPWAResult:
+    """Plan ``goal`` in ``world`` with HPWA over the planning hierarchy ``hierarchy``.
+
+    ``goal`` is ground goal facts (what :func:`~multihier.planning.problem.parse_goal` returns)
+    or a text it reads. Planning starts at ``top_level`` (default: the top) and stops at
+    ``stop_level`` (0: a ground plan, else an abstract plan of that level). ``forbidden`` are
+    ground vertex ids the plan must not use; ``allowed``, when given, the only ground vertices
+    it may use (with the robot's place, the goal's vertices and the objects they hold).
+    ``timeout`` bounds the whole run (seconds). Returns an :class:`HPWAResult`; raises
+    :class:`~multihier.errors.UnknownSymbolError` for an unknown hierarchy, planner or vertex
+    and :class:`~multihier.errors.HierarchyError` for levels outside the hierarchy.
+    """
+    start = time.perf_counter()
+    run = _Run(
+        world,
+        goal,
+        planner=planner,
+        forbidden=forbidden,
+        allowed=allowed,
+        timeout=timeout,
+        start=start,
+        hierarchy=hierarchy,
+        cache=cache,
+    )
+    h = world.model.hierarchy(hierarchy)
+    top = h.height if top_level is None else h.level_index(top_level)
+    stop = h.level_index(stop_level)
+    if stop > top:
+        raise HierarchyError(
+            f"hierarchy {hierarchy!r}: the stop level {stop} lies above the top level {top}"
+        )
+    early = run.prepare()
+    if early is not None:
+        return early
+    return run.hierarchical(top, stop)
+
+
+def flat_plan(
+    world: Any,
+    goal: Sequence[Fact] | str,
+    *,
+    planner: str | Planner = "fast-downward",
+    forbidden: Collection[str] = frozenset(),
+    allowed: Collection[str] | None = None,
+    timeout: float = 30.0,
+    cache: RegionCache | None = None,
+) -> HPWAResult:
+    """Plan ``goal`` on the whole ground of ``world`` in one go (no hierarchy), through the same
+    pipeline as :func:`hpwa`: one level record (level 0), the plan validated by simulation."""
+    start = time.perf_counter()
+    run = _Run(
+        world,
+        goal,
+        planner=planner,
+        forbidden=forbidden,
+        allowed=allowed,
+        timeout=timeout,
+        start=start,
+        hierarchy=None,
+        cache=cache,
+    )
+    early = run.prepare()
+    if early is not None:
+        return early
+    return run.flat()
+
+
+def plan_cost(graph: AnnotatedGraph, plan: Plan, domain: Domain) -> float:
+    """The navigation weight of ``plan``'s actions over ``graph``: for each action whose
+    operator's cost depends on parameters (``go ?from ?to``), the least weight of an edge of a
+    weighted, non-local type from the first to the second of them; 0 for the others."""
+    weighted = {
+        g.edge_type
+        for g in domain.gamma.values()
+        if g is not None and g.weight is not None and not g.local
+    }
+    total = 0.0
+    for action in plan:
+        op = domain.operators.get(action.name)
+        if op is None or len(op.cost_parameters) < 2:
+            continue
+        names = [v for v, _ in op.parameters]
+        try:
+            ini = action.args[names.index(op.cost_parameters[0])]
+            ter = action.args[names.index(op.cost_parameters[1])]
+        except (ValueError, IndexError):
+            continue
+        if ini not in graph.vertices:
+            continue
+        weights = [e.weight for e in graph.out_edges(ini) if e.ter == ter and e.type in weighted]
+        total += min(weights) if weights else 0.0
+    return total
+
+
+# -- one run ------------------------------------------------------------------------------------
+
+
+class _Run:
+    """The state of one HPWA (or flat) run."""
+
+    def __init__(
+        self,
+        world: Any,
+        goal: Sequence[Fact] | str,
+        *,
+        planner: str | Planner,
+        forbidden: Collection[str],
+        allowed: Collection[str] | None,
+        timeout: float,
+        start: float,
+        hierarchy: str | None,
+        cache: RegionCache | None,
+    ) -> None:
+        self.world = world
+        self.model = world.model
+        self.domain = resolve_domain(world)
+        self.start = start
+        self.deadline = start + timeout
+        self.hierarchy_name = hierarchy
+        self.cache = cache
+        self.planner: Planner = get_planner(planner) if isinstance(planner, str) else planner
+        self.dialect: Any = "strips" if self.planner.name == "pyperplan" else "action-costs"
+        if isinstance(goal, str):
+            self.goal = parse_goal(world, goal, self.domain)
+        else:
+            self.goal = check_facts(goal, self.domain, where="goal")
+        self.robot: str = world.robot
+        self.facts = check_facts(world.facts, self.domain, where="world facts")
+        ground = self.model.ground
+        self.forbidden = frozenset(forbidden)
+        for v in sorted(self.forbidden):
+            if v not in ground.vertices:
+                raise UnknownSymbolError(v, "the ground vertices (forbidden)")
+        self.allowed = None if allowed is None else frozenset(allowed)
+        for v in sorted(self.allowed or ()):
+            if v not in ground.vertices:
+                raise UnknownSymbolError(v, "the ground vertices (allowed)")
+        self.isolated: frozenset[str] = frozenset()
+        self.rounds = 0
+        self.stop = 0
+        self.keep: frozenset[str] | None = None
+        self.partial: list[LevelRecord] = []
+        self.notes: list[str] = []
+        self.fell_back_flat = False
+        self.region: Region = region(self.model, self.domain, None, None, cache=cache)
+        self.levels = self.levels_of(self.region)
+
+    # -- set-up ---------------------------------------------------------------------------
+
+    def goal_vertices(self) -> frozenset[str]:
+        return frozenset(a for f in self.goal for a in f.args if a in self.model.ground.vertices)
+
+    def levels_of(self, where: Region) -> Levels:
+        return Levels(where, self.domain, robot=self.robot, goal=self.goal, facts=self.facts)
+
+    def use(self, where: Region) -> None:
+        """Plan over ``where`` from now on."""
+        self.region = where
+        self.levels = self.levels_of(where)
+
+    def prepare(self) -> HPWAResult | None:
+        """Restrict the ground; None to go on, else the result of a run that ends here."""
+        full = self.region
+        for what, v in (
+            ("robot's place", self.robot),
+            *(("goal", g) for g in self.goal_vertices()),
+        ):
+            if v in self.forbidden:
+                return self.result(HPWAStatus.ERROR, f"the {what} {v!r} is forbidden")
+        keep: frozenset[str] | None = None
+        if self.forbidden or self.allowed is not None:
+            base = frozenset(self.model.ground.vertices) - self.forbidden
+            if self.allowed is not None:
+                wanted = self.allowed | {self.robot} | self.goal_vertices()
+                base &= object_closure(self.model.ground, wanted - self.forbidden, full.navigable)
+            keep = base
+        self.keep = keep
+        self.use(region(self.model, self.domain, self.hierarchy_name, keep, cache=self.cache))
+        if not self.reachable():
+            where = "" if keep is None else " within the region allowed"
+            return self.result(
+                HPWAStatus.UNSOLVABLE,
+                f"the goal cannot be reached from {self.robot!r} on the navigation graph{where}",
+            )
+        return None
+
+    def reachable(self) -> bool:
+        """False when a robot-at goal vertex cannot be reached over navigation edges (only
+        decided for domains whose moves follow a non-local relation; else True)."""
+        targets = {f.args[0] for f in self.goal if f.predicate == self.domain.robot_at}
+        if not targets or not moves_need_relation(self.domain):
+            return True
+        return targets <= reachable_from(self.region.ground, self.robot, self.region.navigation)
+
+    # -- planning -------------------------------------------------------------------------
+
+    def remaining(self) -> float:
+        return self.deadline - time.perf_counter()
+
+    def attempt(
+        self, level: int, kept: frozenset[str] | None, *, last_resort: bool = False
+    ) -> _Attempt:
+        """Build and solve one problem. Raises _StopError on a planner error or when time is up."""
+        if self.remaining() <= 0:
+            raise _StopError(HPWAStatus.TIMEOUT, "out of time")
+        problem = self.levels.problem(level, kept)
+        if all(f in problem.init for f in problem.goal):
+            result = PlannerResult(
+                PlannerStatus.SOLVED, (), 0.0, 0.0, self.planner.name, "the goal holds already"
+            )
+            return _Attempt(problem, result, Plan())
+        domain_text, problem_text = problem.to_pddl(self.dialect)
+        left = self.remaining()
+        budget = left if last_resort else max(min(left, 1.0), left / 2)
+        result = self.planner.solve(domain_text, problem_text, budget)
+        if result.status is PlannerStatus.ERROR:
+            raise _StopError(HPWAStatus.ERROR, result.message or "the planner failed")
+        if result.status is PlannerStatus.TIMEOUT and self.remaining() <= 0:
+            raise _StopError(HPWAStatus.TIMEOUT, f"out of time at level {level}")
+        plan = None
+        if result.solved:
+            plan = Plan(
+                tuple(
+                    Action(a.name, tuple(self.vertex(problem, x) for x in a.args))
+                    for a in result.actions
+                )
+            )
+        return _Attempt(problem, result, plan)
+
+    def vertex(self, problem: PlanningProblem, name: str) -> str:
+        if name in self.domain.constants:
+            return name
+        return problem.names.vertex(name)
+
+    # -- the descent ----------------------------------------------------------------------
+
+    def hierarchical(self, top: int, stop: int) -> HPWAResult:
+        """Plan from ``top`` down to ``stop``, isolating blockers and restarting as needed."""
+        self.stop = stop
+        while True:
+            try:
+                plan, records, level = self.descend(top, stop)
+                return self.finish(plan, level, records)
+            except _RestartError as restart:
+                self.rounds += 1
+                self.isolated |= restart.vertices
+                self.notes.append("isolate:" + ",".join(sorted(restart.vertices)))
+                self.use(
+                    region(
+                        self.model,
+                        self.domain,
+                        self.hierarchy_name,
+                        self.keep,
+                        isolated=self.isolated,
+                        cache=self.cache,
+                    )
+                )
+                if self.rounds > MAX_ISOLATION_ROUNDS:
+                    return self.flat_fallback(self.partial)
+            except _FlatError:
+                return self.flat_fallback(self.partial)
+            except _StopError as stop_:
+                return self.result(stop_.status, stop_.message, levels=self.partial)
+
+    def descend(self, top: int, stop: int) -> tuple[Plan, list[LevelRecord], int]:
+        """One top-down pass; returns the plan of ``stop``, the records and ``stop``."""
+        records: list[LevelRecord] = []
+        self.partial = records
+        first = self.attempt(top, None)
+        if first.plan is None:
+            raise _FlatError
+        records.append(self.record(top, None, [first], first, tuple(self.notes)))
+        plan, kept_here = first.plan, None
+        for level in range(top, stop, -1):
+            tried, kept, tags = self.refine(level, plan, kept_here, records)
+            final = tried[-1]
+            assert final.plan is not None
+            records.append(self.record(level - 1, kept, tried, final, tags))
+            plan, kept_here = final.plan, kept
+        return plan, records, stop
+
+    def refine(
+        self,
+        level: int,
+        plan: Plan,
+        kept_here: frozenset[str] | None,
+        records: list[LevelRecord],
+    ) -> tuple[list[_Attempt], frozenset[str] | None, tuple[str, ...]]:
+        """Plan ``level - 1`` over the refinement of ``plan``, backtracking as the module
+        notes say; returns the attempts (the last solved), the symbols kept and the tags."""
+        below = level - 1
+        kept = self.levels.kept_below(plan, level)
+        tried = [self.attempt(below, kept)]
+        tags: list[str] = []
+        for ring in range(1, WIDEN_RINGS + 1):
+            if tried[-1].plan is not None:
+                return tried, kept, tuple(tags)
+            wider = self.levels.widen(below, kept)
+            if wider == kept:
+                break
+            kept = wider
+            tags.append(f"widen:{ring}")
+            if not self.levels.hopeless(below, kept):
+                tried.append(self.attempt(below, kept))
+        if tried[-1].plan is not None:
+            return tried, kept, tuple(tags)
+        found = self.levels.blockers(tried[-1].problem, below) - self.isolated
+        if found and self.rounds < MAX_ISOLATION_ROUNDS:
+            raise _RestartError(found)
+        if kept_here is not None:
+            replanned = self.replan_above(level, kept_here, kept, plan)
+            if replanned is not None:
+                above, above_kept, kept = replanned
+                records[-1] = self.record(level, above_kept, [above], above, ("replanned",))
+                tags.append("replan-above")
+                tried.append(self.attempt(below, kept))
+                if tried[-1].plan is not None:
+                    return tried, kept, tuple(tags)
+        if below == 0:
+            self.fell_back_flat = True
+        tags.append("flat" if below == 0 else "whole-level")
+        tried.append(self.attempt(below, None, last_resort=below == 0))
+        if tried[-1].plan is None:
+            if below == 0:
+                self.partial = [*records, self.record(0, None, tried, tried[-1], tuple(tags))]
+                raise _StopError(*self.failure(tried[-1]))
+            raise _FlatError
+        return tried, None, tuple(tags)
+
+    def replan_above(
+        self, level: int, kept_here: frozenset[str], failing: frozenset[str], plan: Plan
+    ) -> tuple[_Attempt, frozenset[str], frozenset[str]] | None:
+        """Plan ``level`` again over its kept symbols widened around the failing region of
+        the level below; returns the attempt, the symbols it used and the union to refine
+        (None when that gives nothing new)."""
+        h = self.levels.h
+        a = h.abstractions[level - 1]
+        parents = {p for s in failing if (p := a.supervertex(s)) is not None}
+        region_above = self.levels.widen(level, kept_here | parents)
+        if region_above == kept_here or self.levels.hopeless(level, region_above):
+            return None
+        again = self.attempt(level, region_above)
+        if again.plan is None or again.plan == plan:
+            return None
+        return again, region_above, self.levels.kept_below(again.plan, level) | failing
+
+    def failure(self, attempt: _Attempt) -> tuple[HPWAStatus, str]:
+        status = attempt.result.status
+        if status is PlannerStatus.UNSOLVABLE:
+            return HPWAStatus.UNSOLVABLE, attempt.result.message or "no plan exists"
+        return HPWAStatus.TIMEOUT, attempt.result.message or "out of time"
+
+    def flat(self) -> HPWAResult:
+        try:
+            tried = self.attempt(0, None, last_resort=True)
+        except _StopError as stop:
+            return self.result(stop.status, stop.message)
+        record = self.record(0, None, [tried], tried, ())
+        if tried.plan is None:
+            return self.result(*self.failure(tried), levels=[record])
+        return self.finish(tried.plan, 0, [record])
+
+    def flat_fallback(self, records: list[LevelRecord]) -> HPWAResult:
+        """Plan the ground in one go after the hierarchy failed."""
+        self.fell_back_flat = True
+        kept = [r for r in records if r.level != 0]
+        try:
+            tried = self.attempt(0, None, last_resort=True)
+        except _StopError as stop:
+            return self.result(stop.status, stop.message, levels=kept)
+        record = self.record(0, None, [tried], tried, ("flat",))
+        if tried.plan is None:
+            return self.result(*self.failure(tried), levels=[*kept, record])
+        return self.finish(tried.plan, 0, [*kept, record], lift_to=self.stop)
+
+    def record(
+        self,
+        level: int,
+        kept: frozenset[str] | None,
+        tried: list[_Attempt],
+        final: _Attempt,
+        tags: tuple[str, ...],
+    ) -> LevelRecord:
+        symbols = frozenset(final.problem.objects) if kept is None else kept
+        return LevelRecord(
+            level=level,
+            symbols=symbols,
+            facts=len(final.problem.init),
+            planner_seconds=sum(t.result.seconds for t in tried),
+            plan=final.plan if final.plan is not None else Plan(),
+            backtracking=tags,
+            attempts=len(tried),
+        )
+
+    # -- results --------------------------------------------------------------------------
+
+    def finish(
+        self, plan: Plan, level: int, records: list[LevelRecord], *, lift_to: int = 0
+    ) -> HPWAResult:
+        """The result of a plan found at ``level``; a ground plan is simulated first."""
+        if level > 0:
+            cost = plan_cost(self.levels.h.level(level), plan, self.domain)
+            return self.result(
+                HPWAStatus.SOLVED, "", plan=plan, cost=cost, levels=records, level=level
+            )
+        used = plan.symbols()
+        bad = sorted(used & self.forbidden)
+        if self.keep is not None:
+            bad += sorted(used - self.keep - set(self.domain.constants))
+        if bad:
+            return self.result(
+                HPWAStatus.ERROR,
+                f"the plan uses {bad[0]!r}, which lies outside the region allowed",
+                levels=records,
+            )
+        ground = self.model.ground
+        scope = (used | {self.robot} | self.goal_vertices()) & ground.vertices.keys()
+        problem = build_problem(
+            ground.subgraph(scope), self.domain, robot=self.robot, goal=self.goal, facts=self.facts
+        )
+        check = check_plan(problem, plan)
+        if not check.valid:
+            return self.result(
+                HPWAStatus.ERROR, f"the plan fails its check: {check.message}", levels=records
+            )
+        if lift_to > 0:
+            lifted = self.lift(plan, lift_to)
+            cost = plan_cost(self.levels.h.level(lift_to), lifted, self.domain)
+            return self.result(
+                HPWAStatus.SOLVED,
+                f"planned flat as a last resort; the ground plan abstracted to level {lift_to}",
+                plan=lifted,
+                cost=cost,
+                levels=records,
+                validated=True,
+                level=lift_to,
+            )
+        cost = plan_cost(ground, plan, self.domain)
+        return self.result(
+            HPWAStatus.SOLVED, "", plan=plan, cost=cost, levels=records, validated=True
+        )
+
+    def lift(self, plan: Plan, level: int) -> Plan:
+        """A ground plan abstracted to ``level``: parameters through κ, moves that stay inside
+        one symbol dropped."""
+        sa = self.levels.state_abstraction(level)
+        out = []
+        for action in plan:
+            args = tuple(sa.kappa(a) or a for a in action.args)
+            op = self.domain.operators.get(action.name)
+            if op is not None and len(op.cost_parameters) >= 2:
+                names = [v for v, _ in op.parameters]
+                ends = {args[names.index(c)] for c in op.cost_parameters if c in names}
+                if len(ends) < 2:
+                    continue
+            out.append(Action(action.name, args))
+        return Plan(tuple(out))
+
+    def result(
+        self,
+        status: HPWAStatus,
+        message: str,
+        *,
+        plan: Plan | None = None,
+        cost: float | None = None,
+        levels: Sequence[LevelRecord] = (),
+        validated: bool = False,
+        level: int = 0,
+    ) -> HPWAResult:
+        if self.fell_back_flat and not message:
+            message = "planned flat as a last resort"
+        return HPWAResult(
+            status=status,
+            plan=plan,
+            levels=tuple(levels),
+            cost=cost,
+            seconds=time.perf_counter() - self.start,
+            planner=self.planner.name,
+            validated=validated,
+            fell_back_flat=self.fell_back_flat,
+            message=message,
+            level=level,
+            hierarchy=self.hierarchy_name,
+        )

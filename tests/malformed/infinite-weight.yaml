@@ -1,0 +1,13 @@
+# expect: edge 'b->c': weight must be a finite number >= 0, got inf
+# expect-line: 13
+# expect-count: 1
+format: multihier-world/1
+name: m
+initial: {robot: a}
+vertices:
+  - {id: a, at: [0, 0]}
+  - {id: b, at: [0, 3]}
+  - {id: c, at: [4, 3]}
+edges:
+  - {between: [a, b]}
+  - {from: b, to: c, weight: .inf}

@@ -1,0 +1,21 @@
+# expect: hierarchy 'planning' level 'L1': 1 symbol(s) of level 'ground' in no group: 'b'
+# expect-line: 19
+# expect-count: 1
+format: multihier-world/1
+name: m
+initial: {robot: a}
+vertices:
+  - {id: a, at: [0, 0]}
+  - {id: b, at: [0, 3]}
+  - {id: c, at: [4, 3]}
+edges:
+  - {between: [a, b]}
+  - {between: [b, c]}
+hierarchies:
+  - name: planning
+    kind: planning
+    levels:
+      - name: L1
+        groups:
+          - {id: x, members: [a]}
+          - {id: y, members: [c]}
