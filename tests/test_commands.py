@@ -50,7 +50,11 @@ def user(wheelchair: World) -> Vocabulary:
         ("please go to the Hall", Verb.GO, ("the Hall",)),
         ("avoid West Corridor, Room 2", Verb.AVOID, ("West Corridor", "Room 2")),
         ("reject Door 11", Verb.AVOID, ("Door 11",)),
-        ("via Hall, East Corridor; Sam's Office", Verb.VIA, ("Hall", "East Corridor", "Sam's Office")),
+        (
+            "via Hall, East Corridor; Sam's Office",
+            Verb.VIA,
+            ("Hall", "East Corridor", "Sam's Office"),
+        ),
         ("choose Mary", Verb.CHOOSE, ("Mary",)),
         ("Another!", Verb.ANOTHER, ()),
         ("more detail", Verb.DETAIL, ()),

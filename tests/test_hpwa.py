@@ -250,7 +250,7 @@ def test_forbidden_symbols_never_appear_in_a_returned_plan() -> None:
     )
     for words, hierarchy, who in cases:
         forbidden = ground_of(w, words, hierarchy)
-        r = hpwa(w, "desk", planner=FAST, forbidden=forbidden)
+        r = hpwa(w, "desk", forbidden=forbidden)  # Fast Downward minds the costs
         _up_valid(w, "desk", r)
         assert r.plan is not None
         assert not (r.plan.symbols() & forbidden)

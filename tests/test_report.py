@@ -12,6 +12,7 @@ from multihier.interaction.report import (
     Report,
     Reporter,
     SchemaView,
+    Step,
     plan_json,
     render,
     slot_candidates,
@@ -39,8 +40,8 @@ def sets(view: SchemaView | None) -> list[set[str]]:
     return [set(a) for a in view.args]
 
 
-def texts(steps: Sequence[object]) -> list[str]:
-    return [getattr(s, "text") for s in steps]
+def texts(steps: Sequence[Step]) -> list[str]:
+    return [s.text for s in steps]
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +78,10 @@ def test_the_first_abstract_plan_reads_as_fig7(office: World, employee: Reporter
     assert sets(report.view(2).actions[0]) == [{"West", "Middle", "East"}] * 2
     assert report.view(3).actions == (None,)
     assert report.view(3).schema_text() == "N/A"
-    assert report.view(1).possibilities == 24
+    first = report.view(1).actions[0]
+    assert first is not None
+    assert first.count == 24
+    assert report.view(1).possibilities == 6  # the reading names the destinations only
     # Symbols are listed in the order of the person's level, as the paper lists them.
     assert str(report.view(1).actions[0]).startswith("(GO {Hall, East Corridor, West Corridor")
     table = render(report, table=True)
@@ -214,7 +218,12 @@ def test_the_final_wheelchair_plan_is_abbreviated_as_the_text(
     ]
     assert len(report.steps) == len(final_wheelchair_plan())
     level1 = texts(report.view(1).reading)
-    assert level1[:4] == ["GO to Corridor 2", "GO to Corridor 4", "GO to Corridor 3", "GO to Room 12"]
+    assert level1[:4] == [
+        "GO to Corridor 2",
+        "GO to Corridor 4",
+        "GO to Corridor 3",
+        "GO to Room 12",
+    ]
     assert "ASK Mary for a Key" in level1  # above the ground a key is "a Key"
 
 

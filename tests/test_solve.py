@@ -195,41 +195,57 @@ def test_solve_validates_with_unified_planning() -> None:
         assert validator.validate(up_problem, plan).status is ValidationResultStatus.VALID
 
 
-class _RefusesRestricted:
-    """Fast Downward, except that it calls a ground problem unsolvable unless it is whole."""
+# Eight rooms in a row: the goal needs r1..r4 only.
+LONG = """(define (problem fetch8) (:domain fetch)
+  (:objects R1 r2 r3 r4 r5 r6 r7 r8 - room Box3 - box Cup - item Bot - agent Plug - charger)
+  (:init (conn R1 r2) (conn r2 R1) (conn r2 r3) (conn r3 r2) (conn r3 r4) (conn r4 r3)
+    (conn r4 r5) (conn r5 r4) (conn r5 r6) (conn r6 r5) (conn r6 r7) (conn r7 r6)
+    (conn r7 r8) (conn r8 r7)
+    (boxin Box3 r3) (heavy Box3) (inbox Cup Box3) (botin Bot R1) (free Bot))
+  (:goal (onto Cup r4)))"""
 
-    name = "refuses-restricted"
 
-    def __init__(self, objects: int) -> None:
+class _NeedsRoom:
+    """Fast Downward, except that it calls unsolvable a ground problem without ``room``."""
+
+    name = "needs-room"
+
+    def __init__(self, room: str) -> None:
         self.inner = get_planner("fast-downward")
-        self.objects = objects
+        self.room = room
         self.calls: list[str] = []
 
     def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:
         ground = "- room" in problem_pddl
-        whole = problem_pddl.count(" - ") == self.objects
         self.calls.append("ground" if ground else "abstract")
-        if ground and not whole:
+        if ground and f" {self.room} - room" not in problem_pddl:
             return PlannerResult(PlannerStatus.UNSOLVABLE, (), None, 0.0, self.name, "no")
         return self.inner.solve(domain_pddl, problem_pddl, timeout)
 
 
-def test_a_level_that_cannot_be_refined_backtracks_to_a_valid_plan() -> None:
-    planner = _RefusesRestricted(objects=8)
-    result = solve_pddl(DOMAIN, PROBLEM, planner=planner, max_children=2, top_size=2)
+def test_a_region_that_cannot_be_refined_is_widened_to_a_valid_plan() -> None:
+    planner = _NeedsRoom("r5")
+    result = solve_pddl(DOMAIN, LONG, planner=planner, max_children=2, top_size=2)
     assert result.solved, result.message
-    assert PddlTask(DOMAIN, PROBLEM).replay((a.name, a.args) for a in result.actions) is None
-    ground = [r for r in result.levels if r.level == 0]
-    assert result.fell_back_flat
-    assert ground[-1].backtracking == ("flat",)
+    assert PddlTask(DOMAIN, LONG).replay((a.name, a.args) for a in result.actions) is None
+    ground = result.levels[-1]
+    assert ground.level == 0 and not result.fell_back_flat
+    assert "r5" in ground.symbols and "r8" not in ground.symbols
+    assert any(b.startswith("widen:") for b in ground.backtracking)
     assert planner.calls.count("ground") >= 2
+
+
+def test_a_region_that_never_works_falls_back_to_flat() -> None:
+    planner = _NeedsRoom("r5")
+    result = solve_pddl(DOMAIN, PROBLEM, planner=planner, max_children=2, top_size=2)
+    # r5 does not exist: every restricted and the flat problem are refused alike
+    assert result.status is PlannerStatus.UNSOLVABLE
+    assert result.fell_back_flat
 
 
 def test_unsolvable_problem_is_reported_unsolvable() -> None:
     folder = HERE / "pddl" / "unsolvable"
-    result = solve_pddl(
-        (folder / "domain.pddl").read_text(), (folder / "problem.pddl").read_text()
-    )
+    result = solve_pddl((folder / "domain.pddl").read_text(), (folder / "problem.pddl").read_text())
     assert result.status is PlannerStatus.UNSOLVABLE
     assert result.actions == ()
     assert not result.validated
@@ -309,7 +325,9 @@ def test_cli_json_is_the_plan_json_with_levels(tmp_path: Path) -> None:
 def test_cli_missing_file_is_one_line(tmp_path: Path) -> None:
     code, out, err = _invoke(str(tmp_path / "nope.pddl"), _write(tmp_path)[1])
     assert code == 2
-    assert err.strip().splitlines() == [f"error: domain file {tmp_path / 'nope.pddl'} does not exist"]
+    assert err.strip().splitlines() == [
+        f"error: domain file {tmp_path / 'nope.pddl'} does not exist"
+    ]
     assert out == ""
 
 
@@ -323,9 +341,7 @@ def test_cli_malformed_pddl_is_one_line(tmp_path: Path) -> None:
 
 def test_cli_unsolvable_exits_1_with_the_status(tmp_path: Path) -> None:
     folder = HERE / "pddl" / "unsolvable"
-    code, out, err = _invoke(
-        str(folder / "domain.pddl"), str(folder / "problem.pddl"), "--json"
-    )
+    code, out, err = _invoke(str(folder / "domain.pddl"), str(folder / "problem.pddl"), "--json")
     assert code == 1
     assert json.loads(out)["status"] == "unsolvable"
     assert err.strip().startswith("unsolvable")

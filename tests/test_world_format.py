@@ -25,6 +25,7 @@ from multihier.world import (
     load_world,
     loads_world,
     save_world,
+    yaml_lines,
 )
 from multihier.world.yaml_lines import NO_DOCUMENT, LineDict, LineList, parse
 
@@ -246,8 +247,8 @@ def test_the_reader_reads_what_safe_load_reads(data: Any, flow: bool | None) -> 
 
     text = yaml.safe_dump(data, default_flow_style=flow, allow_unicode=True)
     for candidate in (text, text.replace("'", "")):  # unquoted: plain scalars resolved
-        try:
-            expected = yaml.safe_load(candidate)
+        try:  # with the parser the reader uses: libyaml and PyYAML differ on odd input
+            expected = yaml.load(candidate, Loader=yaml_lines._Loader)
         except yaml.YAMLError:
             continue
         value, found = parse(candidate)
@@ -287,8 +288,6 @@ def test_the_reader_keeps_lines_anchors_and_merges() -> None:
 
 
 def test_the_pure_python_parser_gives_the_same_results(monkeypatch: pytest.MonkeyPatch) -> None:
-    from multihier.world import yaml_lines
-
     with_libyaml = load_world(TINY)
     bad = Path(__file__).parent / "malformed" / "many-errors.yaml"
     with pytest.raises(WorldFileError) as fast:
@@ -421,6 +420,19 @@ def test_missing_file_directory_and_bad_bytes(tmp_path: Path) -> None:
         load_world(f)
 
 
+def test_numbers_too_large_for_a_float_are_refused_not_crashed() -> None:
+    big = "1" + "0" * 400
+    vertices = f"  - {{id: a, at: [{big}, 0]}}\n  - {{id: b}}\n"
+    found = problems_of(world_text(vertices, f"  - {{from: a, to: b, weight: {big}}}\n"))
+    assert any("vertex 'a': at must hold finite numbers" in p for p in found), found
+    assert any("edge 'a->b': weight must be a finite number >= 0" in p for p in found), found
+
+
+def test_a_path_with_a_nul_character_is_a_world_file_error() -> None:
+    with pytest.raises(WorldFileError, match="cannot read"):
+        load_world("bad\x00name.yaml")
+
+
 def test_deeply_nested_annotations_are_refused_not_crashed() -> None:
     deep = "[" * 300 + "]" * 300
     found = problems_of(world_text(f"  - {{id: a, annotations: {{k: {deep}}}}}\n"))
@@ -498,9 +510,10 @@ _WEIRD = (
     st.none()
     | st.booleans()
     | st.integers()
+    | st.sampled_from([10**400, -(10**400), "", "12", "a->b"])
     | st.floats()
     | st.text(max_size=4)
-    | st.lists(st.integers(), max_size=2)
+    | st.lists(st.integers() | st.just(10**400), max_size=3)
     | st.dictionaries(st.text(max_size=3), st.integers(), max_size=2)
 )
 

@@ -174,9 +174,9 @@ def _verb(words: list[str]) -> tuple[Verb, int, str]:
     first = words[0]
     close = difflib.get_close_matches(first, list(SYNONYMS), n=3, cutoff=0.5)
     best = difflib.get_close_matches(first, list(SYNONYMS), n=2, cutoff=0.8)
-    if len(first) >= 4 and len(best) >= 1 and SYNONYMS[best[0]] is not Verb.FINISH:
-        if len(best) == 1 or SYNONYMS[best[0]] is SYNONYMS[best[1]]:
-            return SYNONYMS[best[0]], 1, f"read {first!r} as {best[0]!r}"
+    guessable = len(first) >= 4 and bool(best) and SYNONYMS[best[0]] is not Verb.FINISH
+    if guessable and (len(best) == 1 or SYNONYMS[best[0]] is SYNONYMS[best[1]]):
+        return SYNONYMS[best[0]], 1, f"read {first!r} as {best[0]!r}"
     suggestions = list(dict.fromkeys(SYNONYMS[c].value for c in close)) or [v.value for v in Verb]
     hint = ", ".join(repr(s) for s in suggestions)
     raise CommandError(f"unknown command {first!r} (did you mean {hint}?)", suggestions)
@@ -202,7 +202,9 @@ def parse_command(text: str) -> Command:
     if verb is Verb.GO and normalise(rest).split()[:1] == ["to"]:
         rest = rest.split(None, 1)[1] if len(rest.split(None, 1)) > 1 else ""
     if verb in TAKES_SYMBOLS:
-        pieces = [_clean(p) for p in ([rest] if not TAKES_SYMBOLS[verb] else _SEPARATORS.split(rest))]
+        pieces = [
+            _clean(p) for p in ([rest] if not TAKES_SYMBOLS[verb] else _SEPARATORS.split(rest))
+        ]
         pieces = [p for p in pieces if normalise(p)]
         if not pieces:
             usage = HELP[verb][0]
@@ -267,13 +269,13 @@ class Vocabulary:
         self._labels = dict(by_key)
         self._display = display
         ids: dict[str, SymbolMatch] = {}
-        for v in model.ground.vertices:
-            ids.setdefault(v, SymbolMatch(v, None, v, 0, person.label(v)))
+        for vid in model.ground.vertices:
+            ids.setdefault(vid, SymbolMatch(vid, None, vid, 0, person.label(vid)))
         for h in (person, *(h for h in model.hierarchies.values() if h is not person)):
             for level in range(1, h.height + 1):
-                for s in h.level(level).vertices:
-                    label = h.label(s) if h is person else s
-                    ids.setdefault(s, SymbolMatch(s, h.name, s, level, label))
+                for sid in h.level(level).vertices:
+                    label = h.label(sid) if h is person else sid
+                    ids.setdefault(sid, SymbolMatch(sid, h.name, sid, level, label))
         self._ids = ids
 
     @property
@@ -308,8 +310,10 @@ class Vocabulary:
             reverse=True,
         )
         close = [(r, k) for r, k in scored[:3] if r >= SUGGEST]
-        if close and close[0][0] >= AUTO_CORRECT and _DIGITS.findall(key) == _DIGITS.findall(
-            close[0][1]
+        if (
+            close
+            and close[0][0] >= AUTO_CORRECT
+            and _DIGITS.findall(key) == _DIGITS.findall(close[0][1])
         ):
             unique = len(close) == 1 or close[1][0] < close[0][0] - 0.05
             if unique:

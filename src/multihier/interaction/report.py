@@ -70,17 +70,31 @@ _PLACEHOLDER = re.compile(r"\{(\w+)\}")
 
 @dataclass(frozen=True, slots=True)
 class Step:
-    """One line of a reading, and who does it (``robot`` or ``person``)."""
+    """One line of a reading, and who does it (``robot`` or ``person``). A step of a reading
+    above the ground also keeps its action and the words of each of its parameters (a set of
+    labels each; "GO to X" has one, the destination), so that readings can be merged."""
 
     text: str
     performer: str = "robot"
+    action: str = ""
+    words: tuple[tuple[str, ...], ...] = ()
 
-    def to_json(self) -> dict[str, str]:
-        return {"text": self.text, "performer": self.performer}
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "text": self.text,
+            "performer": self.performer,
+            "action": self.action,
+            "words": [list(w) for w in self.words],
+        }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> Step:
-        return cls(str(data["text"]), str(data.get("performer", "robot")))
+        return cls(
+            str(data["text"]),
+            str(data.get("performer", "robot")),
+            str(data.get("action", "")),
+            tuple(tuple(str(x) for x in w) for w in data.get("words", ())),
+        )
 
 
 def _members(labels: Sequence[str]) -> str:
@@ -120,8 +134,9 @@ class LevelView:
 
     @property
     def possibilities(self) -> int:
-        """How many plans the defined actions stand for (the product of their sets)."""
-        return math.prod(a.count for a in self.actions if a is not None)
+        """How many ways the reading can go: the product of the sizes of the sets it names
+        ("GO to {Room 11, Room 12}", "ASK {Mark, Mary} for a Key": 4)."""
+        return math.prod(len(w) for step in self.reading for w in step.words)
 
     def schema_text(self) -> str:
         """The schemas of the level, "N/A" for an undefined action, "N/A" for none defined."""
@@ -201,6 +216,7 @@ class Report:
     cost: float | None = None
     notes: tuple[str, ...] = ()
     final: bool = False
+    options: int = 1
     actions: tuple[PlannedAction, ...] = ()
 
     def view(self, level: int | None = None) -> LevelView:
@@ -209,8 +225,8 @@ class Report:
 
     @property
     def ground(self) -> bool:
-        """True when the plan is a ground plan."""
-        return self.planning_level == 0
+        """True when the plan is a ground plan shown alone (with its steps and reading)."""
+        return self.planning_level == 0 and self.options == 1
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -226,6 +242,7 @@ class Report:
             "cost": self.cost,
             "notes": list(self.notes),
             "final": self.final,
+            "options": self.options,
         }
 
     @classmethod
@@ -242,6 +259,7 @@ class Report:
             cost=None if data.get("cost") is None else float(data["cost"]),
             notes=tuple(str(n) for n in data.get("notes", ())),
             final=bool(data.get("final", False)),
+            options=int(data.get("options", 1)),
             actions=tuple(PlannedAction.from_json(a) for a in data.get("actions", ())),
         )
 
@@ -249,9 +267,7 @@ class Report:
 # -- type-filtered PlanDown -------------------------------------------------------------------
 
 
-def slot_candidates(
-    domain: Domain, init: Iterable[Fact]
-) -> dict[tuple[str, int], frozenset[str]]:
+def slot_candidates(domain: Domain, init: Iterable[Fact]) -> dict[tuple[str, int], frozenset[str]]:
     """For each (operator, parameter index) that some precondition constrains, the ground
     vertices that may stand there (module notes); a slot absent from the result is free.
 
@@ -335,8 +351,9 @@ class Reporter:
             sets = []
             for j, s in enumerate(a.args):
                 ground = (
-                    frozenset([s]) if level == 0 or hierarchy is None else
-                    hierarchy.ground_vertices(s)
+                    frozenset([s])
+                    if level == 0 or hierarchy is None
+                    else hierarchy.ground_vertices(s)
                 )
                 allowed = self._slots.get((a.name, j))
                 kept = ground & allowed if allowed is not None else ground
@@ -382,15 +399,64 @@ class Reporter:
                 continue
             if view.name == "go" and len(view.args) == 2:
                 if view.args[1] != where:
-                    out.append(Step(f"GO to {_members(view.args[1])}", self.performer("go")))
+                    out.append(self.step("go", (view.args[1],)))
                     where = view.args[1]
                 continue
             words = []
             for members, labels in zip(ground.args, view.args, strict=True):
                 types = {self._ground.vertices[v].type for v in members}
                 generic = GENERIC.get(next(iter(types))) if len(types) == 1 else None
-                words.append(generic if generic and level > 0 else _members(labels))
-            out.append(Step(self._phrase(view.name, words), self.performer(view.name)))
+                words.append((generic,) if generic and level > 0 else labels)
+            shown = self._shown(view.name, len(words))
+            out.append(self.step(view.name, tuple(words[j] for j in shown)))
+        return tuple(out)
+
+    def _shown(self, action: str, arity: int) -> list[int]:
+        """The parameters a reading of ``action`` names, in the order it names them."""
+        template = TEMPLATES.get(action)
+        op = self._domain.operators.get(action)
+        if template is None or op is None or len(op.parameters) != arity:
+            return list(range(arity))
+        names = [v.lstrip("?") for v, _ in op.parameters]
+        wanted = _PLACEHOLDER.findall(template)
+        if not all(w in names for w in wanted):
+            return list(range(arity))
+        return [names.index(w) for w in wanted]
+
+    def step(self, action: str, words: tuple[tuple[str, ...], ...]) -> Step:
+        """The step of a reading that does ``action`` naming these words (label sets) in the
+        order its reading names them (for ``go``, one: the destination)."""
+        if action == "go":
+            text = f"GO to {_members(words[0])}"
+        else:
+            template = TEMPLATES.get(action)
+            names = _PLACEHOLDER.findall(template) if template is not None else []
+            if template is not None and len(names) == len(words):
+                filled = dict(zip(names, (_members(w) for w in words), strict=True))
+                text = _PLACEHOLDER.sub(lambda m: filled[m.group(1)], template)
+            else:
+                text = " ".join([action.upper(), *(_members(w) for w in words)])
+        return Step(text, self.performer(action), action, words)
+
+    def merge(self, readings: Sequence[Sequence[Step]]) -> tuple[Step, ...] | None:
+        """One reading for several: step by step, the words of each parameter joined
+        (``GO to {Room 11, Room 12}``, ``ASK {Mark, Mary} for a Key``); None when they do not
+        have the same steps (actions and parameters) in the same order."""
+        first = readings[0]
+        if any(len(r) != len(first) for r in readings):
+            return None
+        out = []
+        for steps in zip(*readings, strict=True):
+            head = steps[0]
+            if any(s.action != head.action or len(s.words) != len(head.words) for s in steps):
+                return None
+            if not head.action:
+                return None
+            words = tuple(
+                tuple(dict.fromkeys(w for s in steps for w in s.words[j]))
+                for j in range(len(head.words))
+            )
+            out.append(self.step(head.action, words))
         return tuple(out)
 
     def _phrase(self, name: str, words: Sequence[str]) -> str:
@@ -429,7 +495,9 @@ class Reporter:
                 continue
             out.extend(self._run(run))
             run = []
-            out.append(Step(self._phrase(a.name, [self.label(s) for s in a.args]), self.performer(a.name)))
+            out.append(
+                Step(self._phrase(a.name, [self.label(s) for s in a.args]), self.performer(a.name))
+            )
         out.extend(self._run(run))
         return tuple(out)
 
@@ -507,13 +575,33 @@ class Reporter:
         cost: float | None = None,
         notes: Sequence[str] = (),
         final: bool = False,
+        also: Sequence[tuple[Plan, Hierarchy, int]] = (),
     ) -> Report:
         """The report of ``plan`` (over symbols of ``planning_level`` of ``planning``, which
         may be a restricted copy of the planning hierarchy), shown at ``level`` of the
-        person's hierarchy; the robot starts at ground vertex ``start``."""
+        person's hierarchy; the robot starts at ground vertex ``start``.
+
+        ``also`` holds more plans (each with its hierarchy and level) shown with it as one:
+        each level's reading joins theirs step by step where they have the same steps
+        (:meth:`merge`); the schemas, and the plan, are those of ``plan``; a ground plan's
+        steps and abbreviated reading are given only for a plan shown alone."""
         schema = self.ground_schema(plan, planning, planning_level)
         views = tuple(self.view(schema, k, start) for k in range(self._person.height + 1))
-        ground = planning_level == 0
+        if also:
+            others = [
+                [self.view(self.ground_schema(p, h, lv), k, start) for p, h, lv in also]
+                for k in range(self._person.height + 1)
+            ]
+            merged = []
+            for view, more in zip(views, others, strict=True):
+                reading = self.merge([view.reading, *(m.reading for m in more)])
+                merged.append(
+                    view
+                    if reading is None
+                    else LevelView(view.level, view.name, view.actions, reading)
+                )
+            views = tuple(merged)
+        ground = planning_level == 0 and not also
         return Report(
             person=self._person.name,
             level=min(level, self._person.height),
@@ -526,6 +614,7 @@ class Reporter:
             cost=cost,
             notes=tuple(notes),
             final=final,
+            options=1 + len(also),
             actions=tuple(
                 PlannedAction(
                     a.name,
@@ -547,7 +636,9 @@ def _plural(kind: str) -> str:
 # -- text -------------------------------------------------------------------------------------
 
 
-def render(report: Report, *, table: bool = False, label: Callable[[int], str] | None = None) -> str:
+def render(
+    report: Report, *, table: bool = False, label: Callable[[int], str] | None = None
+) -> str:
     """The text of ``report`` as a person reads it: the plan in their words at the level they
     are shown (schemas and reading; for a ground plan also its abbreviated reading), with
     ``table`` one row per level of their hierarchy (Fig. 7), and for a final plan every step.
@@ -557,18 +648,19 @@ def render(report: Report, *, table: bool = False, label: Callable[[int], str] |
     view = report.view()
     if report.final:
         lines.append("Final plan, in your words:")
-    where = "the ground" if report.ground else f"level {report.planning_level}"
+    where = "the ground" if report.planning_level == 0 else f"level {report.planning_level}"
     plan = report.plan if len(report.actions) <= 8 else f"{len(report.actions)} actions"
+    if report.options > 1:
+        plan = f"{report.options} plans the planner finds equally good; the first: {plan}"
     lines.append(f"Planned at {where} of {report.planning!r}: {plan}")
     if table:
         width = max(len(name(v.level)) for v in report.views)
         lines.extend(f"  {name(v.level).ljust(width)}  {v.schema_text()}" for v in report.views)
-    elif not report.ground:
+    elif report.planning_level > 0:
         lines.append(f"{name(view.level)}: {view.schema_text()}")
-        if view.possibilities > 1:
-            lines.append(f"  ({view.possibilities} possibilities)")
     if not report.final:
-        lines.append(f"{name(view.level)}, read:")
+        more = f" ({view.possibilities} possibilities)" if view.possibilities > 1 else ""
+        lines.append(f"{name(view.level)}, read{more}:")
         lines.extend(_numbered(view.reading))
     if report.ground:
         if not report.final:

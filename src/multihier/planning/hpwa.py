@@ -353,7 +353,10 @@ class _Run:
             base = frozenset(self.model.ground.vertices) - self.forbidden
             if self.allowed is not None:
                 wanted = self.allowed | {self.robot} | self.goal_vertices()
-                base &= object_closure(self.model.ground, wanted - self.forbidden, full.navigable)
+                wanted = object_closure(
+                    self.model.ground, wanted - self.forbidden, full.navigable, full.ties
+                )
+                base &= wanted
             keep = base
         self.keep = keep
         self.use(region(self.model, self.domain, self.hierarchy_name, keep, cache=self.cache))

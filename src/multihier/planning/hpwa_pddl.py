@@ -11,17 +11,24 @@
    with its location). Levels: ``ground, L1, ..., Ln``.
 2. **Abstract problems.** At level k every object is mapped to its symbol (κ), every initial
    fact and the goal with it (duplicates merged, a numeric value the least of its sources),
-   and the domain's types are relaxed to ``object``; constants stay themselves. The embedded
+   and the domain's types are relaxed to ``object``, each kept as a type predicate that holds
+   for a symbol when one of its objects has the type (without them the planner would ground
+   every action on every tuple of symbols); constants stay themselves. *Mobile* objects,
+   those whose every relation may change (an item, the agent), stay symbols of their own, so
+   that the abstract plan names the items it moves and the others can be left out below. The embedded
    planner plans there. Restricted to a set of symbols, a level's problem keeps only the facts
    whose symbols are all kept.
 3. **Going down.** From a plan at level k the symbols kept one planned level down are those
    under the plan's action arguments, the goal's objects, the agents and what their initial
    facts name, and the *global* objects (those in no relation, such as bag slots: kept
-   everywhere). The ground problem keeps the objects under the kept symbols, with their full
-   types, and is planned by the same planner.
+   everywhere). Other mobile objects are left out at first. The ground problem keeps, under
+   each kept symbol, the objects of the types the abstract plan used the symbol as (ActionDown
+   refines a parameter within its type), with their full types, and is planned by the same
+   planner.
 4. **Backtracking.** When a level cannot be planned (unsolvable, out of time) the kept region
-   is widened by the adjacent symbols of the level above (two rings), then the whole level is
-   planned, and as a last resort the ground problem is planned flat, so that a solvable
+   keeps objects of every type (``all-types``), then is widened by the adjacent symbols of the
+   level above with every mobile object in it (``widen:1``, ``widen:2``), then the whole level
+   is planned, and as a last resort the ground problem is planned flat, so that a solvable
    problem is never called unsolvable. A ground plan of a restricted problem is replayed on
    the *full* problem (:meth:`PddlTask.replay`) before it is returned; one that fails there
    counts as a failure of the level.
@@ -36,7 +43,7 @@ faster (docs/solve.md), so it is the default.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -57,7 +64,7 @@ from multihier.planning.planners import (
     PlannerStatus,
     get_planner,
 )
-from multihier.planning.planners.pddl_task import SExpr, format_sexpr
+from multihier.planning.planners.pddl_task import SExpr, format_sexpr, ground_atom, typed_list
 
 __all__ = [
     "DEFAULT_MAX_CHILDREN",
@@ -69,6 +76,7 @@ __all__ = [
     "level_problem",
     "pddl_hierarchy",
     "solve_pddl",
+    "type_predicate",
 ]
 
 Variant = Literal["region", "levels"]
@@ -193,13 +201,43 @@ def pddl_hierarchy(
 
 
 def abstract_domain(problem: PddlProblem) -> str:
-    """Return the domain as PDDL text with its types relaxed to ``object``."""
+    """Return the domain as PDDL text for abstract problems: types relaxed to ``object``.
+
+    A typed parameter keeps its type as a precondition on a type predicate
+    (:func:`type_predicate`), which holds for a symbol when one of its objects has that type:
+    so the planner still grounds an action only on symbols that can play its parameters.
+    """
     parts: list[SExpr] = ["define", ["domain", problem.domain_name]]
+    kinds = sorted({k for o in problem.objects.values() for k in problem.ancestors(o)})
     for key, value in problem.domain_sections.items():
-        if key not in ("name", ":types", ":action"):
-            parts.append([key, *(_untyped(v) for v in value)])
-    parts.extend(_untyped(form) for form in problem.domain_sections[":action"])
+        if key in ("name", ":types", ":action"):
+            continue
+        entries = [_untyped(v) for v in value]
+        if key == ":predicates":
+            entries += [[type_predicate(k), "?x"] for k in kinds]
+        parts.append([key, *entries])
+    if ":predicates" not in problem.domain_sections:
+        parts.append([":predicates", *([type_predicate(k), "?x"] for k in kinds)])
+    for form in problem.domain_sections[":action"]:
+        assert isinstance(form, list)
+        action = list(form)
+        fields = {action[i]: i for i in range(2, len(action) - 1, 2) if isinstance(action[i], str)}
+        params = action[fields[":parameters"] + 1] if ":parameters" in fields else []
+        typed = typed_list(params if isinstance(params, list) else [])
+        checks: list[SExpr] = [[type_predicate(t), v] for v, t in typed if t in kinds]
+        if checks:
+            if ":precondition" in fields:
+                index = fields[":precondition"] + 1
+                action[index] = ["and", *checks, action[index]]
+            else:
+                action[2:2] = [":precondition", ["and", *checks]]
+        parts.append(_untyped(action))
     return format_sexpr(parts)
+
+
+def type_predicate(kind: str) -> str:
+    """Return the name of the predicate that stands for the PDDL type ``kind`` when abstract."""
+    return f"hpwa-type-{kind}"
 
 
 def level_problem(
@@ -231,6 +269,12 @@ def level_problem(
     lines.append(f"(:objects {body})")
     facts: dict[str, None] = {}
     values: dict[str, tuple[float, str]] = {}
+    if kappa is not None:
+        for obj, kind in problem.objects.items():
+            symbol = kappa.get(obj)
+            if symbol is not None and (kept is None or symbol in kept):
+                for t in problem.ancestors(kind):
+                    facts[f"({type_predicate(t)} {symbol})"] = None
     for entry in problem.init:
         mapped = [up(o) for o in entry.objects]
         if kept is not None and any(m not in kept and m not in problem.constants for m in mapped):
@@ -266,6 +310,7 @@ def solve_pddl(
     region_level: int = 1,
     max_children: int = DEFAULT_MAX_CHILDREN,
     top_size: int = DEFAULT_TOP_SIZE,
+    serialize: bool = True,
     domain_source: str = "domain",
     problem_source: str = "problem",
 ) -> SolveResult:
@@ -283,6 +328,7 @@ def solve_pddl(
     )
     chosen = get_planner(planner) if isinstance(planner, str) else planner
     run = _Run(problem, chosen, start, timeout)
+    run.serialize = serialize
     if flat:
         return run.flat([])
     hierarchy = pddl_hierarchy(problem, max_children=max_children, top_size=top_size)
@@ -305,6 +351,14 @@ class _Run:
         self.timeout = timeout
         self.abstract_domain = ""
         self.mobile: frozenset[str] = frozenset()
+        self.serialize = True
+        self.parameter_types: dict[str, tuple[str, ...]] = {}
+        for form in problem.domain_sections[":action"]:
+            assert isinstance(form, list) and isinstance(form[1], str)
+            fields = {form[i]: form[i + 1] for i in range(2, len(form) - 1, 2)}
+            params = fields.get(":parameters", [])
+            typed = typed_list(params if isinstance(params, list) else [])
+            self.parameter_types[form[1]] = tuple(kind for _, kind in typed)
         self.kappas: dict[int, dict[str, str]] = {}
         self._task: PddlTask | None = None
 
@@ -325,11 +379,13 @@ class _Run:
         p = self.problem
         self.abstract_domain = abstract_domain(p)
         self.mobile = _mobile(h)
-        self.kappas = {k: _kappa(h, k, p, self.mobile) for k in order}
         always_objects = p.goal_objects() | p.agent_objects() | _isolated(h)
+        own = self.mobile & always_objects
+        self.kappas = {k: _kappa(h, k, p, own) for k in order}
         records: list[LevelRecord] = []
         # mentioned: the symbols that the plan of the level planned before (above) names
         mentioned: frozenset[str] = frozenset()
+        roles: dict[str, set[str]] = {}
         above: int | None = None
         for k in order:
             kappa = self.kappas[k]
@@ -337,7 +393,7 @@ class _Run:
             if above is None:
                 regions: list[tuple[frozenset[str] | None, str]] = [(None, "")]
             else:
-                regions = self.regions(h, k, above, mentioned, always)
+                regions = self.regions(h, k, above, mentioned, always, roles)
             outcome = self.plan_level(h, k, regions)
             records.append(outcome.record)
             result = outcome.result
@@ -348,8 +404,15 @@ class _Run:
                     return self.failed(records, result, fell_back=outcome.whole and k == 0)
                 return self.flat(records)
             if k == 0:
-                return self.finish(outcome.result.actions, records, fell_back=False)
-            mentioned = frozenset(a for act in outcome.result.actions for a in act.args) | always
+                return self.finish(result.actions, records, fell_back=False)
+            if self.serialize and order[-1] == 0 and order[order.index(k) + 1] == 0:
+                serial = self.serialized(h, k, result.actions, outcome.text)
+                if serial is not None:
+                    records.append(serial.record)
+                    if serial.result is not None and serial.result.solved:
+                        return self.finish(serial.result.actions, records, fell_back=False)
+            mentioned = frozenset(a for act in result.actions for a in act.args) | always
+            roles = self.roles(result.actions)
             above = k
         return self.flat(records)
 
@@ -360,22 +423,36 @@ class _Run:
         above: int,
         mentioned: frozenset[str],
         always: frozenset[str],
+        roles: Mapping[str, set[str]],
     ) -> list[tuple[frozenset[str] | None, str]]:
         """The kept sets to try at level k: under ``mentioned``, widened, then the whole level.
 
         A symbol is kept when the symbol above it is in the region; a mobile object when the
-        plan above names it, or, once widened, when it lies (initially) in the region.
+        plan above names it, or, once widened, when it lies (initially) in the region. At the
+        ground the first try keeps, under each symbol, only the objects of the types the plan
+        above used that symbol as (``roles``: ActionDown refines a parameter within its type).
         """
         graph = h.level(above)
         up = h.abstraction(k, above).nu if k < above else {}
         where = h.abstraction(0, above).nu
-        symbols = [v for v in h.level(k).vertices if v not in self.mobile] if k else [
-            o for o in self.problem.objects if o not in self.mobile
-        ]
+        symbols = (
+            [v for v in h.level(k).vertices if v not in self.mobile]
+            if k
+            else [o for o in self.problem.objects if o not in self.mobile]
+        )
         found: list[tuple[frozenset[str] | None, str]] = []
         region = frozenset(s for s in mentioned if s in graph.vertices)
         named = frozenset(m for m in mentioned if m in self.mobile)
         total = len(symbols) + len(self.mobile)
+        if k == 0 and roles:
+            p = self.problem
+            typed = frozenset(
+                o
+                for o in symbols
+                if up.get(o) in region
+                and roles.get(up[o], set()).intersection(p.ancestors(p.objects[o]))
+            )
+            found.append((typed | always | named, ""))
         for ring in range(WIDEN_RINGS + 1):
             kept = frozenset(s for s in symbols if up.get(s) in region) | always | named
             if ring:
@@ -383,18 +460,134 @@ class _Run:
             if len(kept) >= total:
                 break
             if not found or kept != found[-1][0]:
-                found.append((kept, f"widen:{ring}" if ring else ""))
+                found.append((kept, f"widen:{ring}" if ring else ("all-types" if found else "")))
             region = region | frozenset(n for s in region for n in graph.neighbours(s))
         if k or not found:  # the whole ground is the flat problem, planned last
             found.append((None, "whole-level" if found else ""))
         return found
 
-    def plan_level(
-        self, h: Hierarchy, k: int, regions: Sequence[tuple[frozenset[str] | None, str]]
+    def serialized(
+        self,
+        h: Hierarchy,
+        above: int,
+        plan: tuple[GroundAction, ...],
+        abstract_text: str,
+    ) -> _Outcome | None:
+        """Refine the abstract plan goal by goal (None when the goal is not a conjunction of
+        two or more atoms): the ground goals are ordered by the step at which the abstract plan
+        achieves their image, and each segment of the abstract plan is refined from the ground
+        state the previous segments reached, over the region the segment names, with the goals
+        reached so far kept as goals. Returns the ground outcome of the whole sequence (its
+        plan is the concatenation), unsolved when a segment failed every region.
+        """
+        p = self.problem
+        goals = _goal_atoms(p.goal)
+        if goals is None or len(goals) < 2:
+            return None
+        isolated = _isolated(h)
+        kappa = self.kappas[above]
+        reached = _achieved(PddlTask(self.abstract_domain, abstract_text), plan, goals, kappa)
+        order = sorted(range(len(goals)), key=lambda g: (reached[g], g))
+        state = set(self.task.facts)
+        actions: list[GroundAction] = []
+        seconds, attempts, largest = 0.0, 0, 0
+        used: list[str] = [f"segments:{len({reached[g] for g in order})}"]
+        kept_all: set[str] = set()
+        done: list[tuple[str, ...]] = []
+        previous = 0
+        position = 0
+        while position < len(order):
+            step = reached[order[position]]
+            batch = [g for g in order[position:] if reached[g] == step]
+            position += len(batch)
+            done += [goals[g] for g in batch]
+            segment = plan[previous:step]
+            previous = step
+            objects = {o for atom in done for o in atom[1:] if o in p.objects}
+            now = {o for g in batch for o in goals[g][1:] if o in p.objects}
+            agents = _related(state, p.agents) & p.objects.keys()
+            fixed = frozenset(objects | agents | isolated)
+            mentioned = frozenset(a for act in segment for a in act.args) | frozenset(
+                kappa.get(o, o) for o in now | agents | isolated
+            )
+            regions = self.regions(h, 0, above, mentioned, fixed, self.roles(segment))
+            current = frozenset(state)
+            goal_now = tuple(done)
+
+            def text_of(kept: frozenset[str] | None) -> str:
+                return state_problem(p, current, goal_now, kept)
+
+            def check(found: tuple[GroundAction, ...]) -> str | None:
+                return _advance(self.task, set(current), found)[1]
+
+            outcome = self.plan_level(h, 0, regions, text_of, check)
+            seconds += outcome.record.planner_seconds
+            attempts += outcome.record.attempts
+            largest = max(largest, outcome.record.objects)
+            kept_all.update(outcome.record.symbols)
+            used += [b for b in outcome.record.backtracking if b not in used]
+            result = outcome.result
+            if result is None or not result.solved:
+                return self._serial(kept_all, largest, seconds, result, actions, used, attempts)
+            actions += result.actions
+            state = _advance(self.task, state, result.actions)[0]
+        solved = PlannerResult(PlannerStatus.SOLVED, tuple(actions), None, seconds, "")
+        return self._serial(kept_all, largest, seconds, solved, actions, used, attempts)
+
+    def _serial(
+        self,
+        kept: set[str],
+        objects: int,
+        seconds: float,
+        result: PlannerResult | None,
+        actions: list[GroundAction],
+        used: list[str],
+        attempts: int,
     ) -> _Outcome:
+        status = result.status if result is not None else PlannerStatus.TIMEOUT
+        record = LevelRecord(
+            level=0,
+            name="ground",
+            symbols=tuple(sorted(kept)),
+            objects=objects,
+            planner_seconds=seconds,
+            status=status,
+            steps=len(actions),
+            backtracking=tuple(used),
+            attempts=attempts,
+        )
+        return _Outcome(record, result, False)
+
+    def roles(self, actions: Sequence[GroundAction]) -> dict[str, set[str]]:
+        """Each symbol the plan names, with the parameter types it stands at."""
+        found: dict[str, set[str]] = {}
+        for action in actions:
+            kinds = self.parameter_types.get(action.name, ())
+            for arg, kind in zip(action.args, kinds, strict=False):
+                found.setdefault(arg, set()).add(kind)
+        return found
+
+    def plan_level(
+        self,
+        h: Hierarchy,
+        k: int,
+        regions: Sequence[tuple[frozenset[str] | None, str]],
+        text_of: Callable[[frozenset[str] | None], str] | None = None,
+        check: Callable[[tuple[GroundAction, ...]], str | None] | None = None,
+    ) -> _Outcome:
+        """Plan level ``k`` over each kept set of ``regions`` in turn until one is solved.
+
+        ``text_of`` writes the problem of a kept set (default: :func:`level_problem`),
+        ``check`` says why a ground plan fails on the full problem (default: replay it).
+        """
         p = self.problem
         kappa = None if k == 0 else self.kappas[k]
         domain = p.domain_text if k == 0 else self.abstract_domain
+        if text_of is None:
+            text_of = lambda kept: level_problem(p, kappa, kept, name=f"{p.name}-l{k}")  # noqa: E731
+        if check is None:
+            check = lambda actions: self.task.replay((a.name, a.args) for a in actions)  # noqa: E731
+        text = ""
         seconds = 0.0
         used: list[str] = []
         result: PlannerResult | None = None
@@ -404,12 +597,12 @@ class _Run:
                 used.append(why)
             if self.remaining() <= 0:
                 break
-            text = level_problem(p, kappa, kept, name=f"{p.name}-l{k}")
+            text = text_of(kept)
             last = number == len(regions) - 1
             result = self.call(domain, text, 1.0 if (last and k) else 0.5)
             seconds += result.seconds
             if result.solved and k == 0:
-                failure = self.task.replay((a.name, a.args) for a in result.actions)
+                failure = check(result.actions)
                 if failure is not None:
                     result = PlannerResult(
                         PlannerStatus.UNSOLVABLE, (), None, result.seconds, result.planner, failure
@@ -431,7 +624,7 @@ class _Run:
             backtracking=tuple(used),
             attempts=len(used) + 1 if result is not None else len(used),
         )
-        return _Outcome(record, result, kept is None)
+        return _Outcome(record, result, kept is None, text)
 
     def flat(self, records: list[LevelRecord]) -> SolveResult:
         """Plan the full ground problem in one go (the last resort, or ``--flat``)."""
@@ -501,11 +694,10 @@ class _Outcome:
     record: LevelRecord
     result: PlannerResult | None
     whole: bool
+    text: str = ""
 
 
-def _kappa(
-    h: Hierarchy, k: int, problem: PddlProblem, mobile: frozenset[str]
-) -> dict[str, str]:
+def _kappa(h: Hierarchy, k: int, problem: PddlProblem, mobile: frozenset[str]) -> dict[str, str]:
     """κ at level ``k``: each problem object's symbol; a mobile object stays itself."""
     if k == 0:
         return {o: o for o in problem.objects}
@@ -523,6 +715,97 @@ def _mobile(h: Hierarchy) -> frozenset[str]:
         if edges and all(e.annotations.get("dynamic") for e in edges):
             found.append(v.id)
     return frozenset(found)
+
+
+def state_problem(
+    problem: PddlProblem,
+    state: Iterable[tuple[str, ...]],
+    goal: Sequence[tuple[str, ...]],
+    keep: Iterable[str] | None,
+) -> str:
+    """Return the ground problem from ``state`` (atoms) to the conjunction ``goal``, over the
+    objects ``keep`` (None: all); facts naming other objects are dropped, numeric values kept
+    from the initial state."""
+    kept = None if keep is None else set(keep)
+
+    def fits(objs: Iterable[str]) -> bool:
+        return kept is None or all(o in kept or o not in problem.objects for o in objs)
+
+    objs = [o for o in problem.objects if kept is None or o in kept]
+    facts = ["(" + " ".join(atom) + ")" for atom in sorted(state) if fits(atom[1:])]
+    facts += [format_sexpr(e.expr) for e in problem.init if e.numeric and fits(e.objects)]
+    goals = " ".join("(" + " ".join(atom) + ")" for atom in goal)
+    lines = [
+        f"(define (problem {problem.name}-part) (:domain {problem.domain_name})",
+        "(:objects " + " ".join(f"{o} - {problem.objects[o]}" for o in objs) + ")",
+        "(:init " + " ".join(facts) + ")",
+        f"(:goal (and {goals}))",
+    ]
+    for key, value in problem.problem_sections.items():
+        if key not in ("name", ":domain", ":objects", ":init", ":goal", ":action"):
+            lines.append(format_sexpr([key, *value]))
+    return "\n".join(lines) + ")\n"
+
+
+def _goal_atoms(goal: SExpr) -> list[tuple[str, ...]] | None:
+    """The atoms of a goal that is a conjunction of positive ground atoms, else None."""
+    parts = goal[1:] if isinstance(goal, list) and goal and goal[0] == "and" else [goal]
+    atoms: list[tuple[str, ...]] = []
+    for part in parts:
+        if not isinstance(part, list) or not part or part[0] in ("not", "or", "=", "forall"):
+            return None
+        if not all(isinstance(t, str) and not t.startswith("?") for t in part):
+            return None
+        atoms.append(tuple(t for t in part if isinstance(t, str)))
+    return atoms
+
+
+def _advance(
+    task: PddlTask, state: set[tuple[str, ...]], actions: Iterable[GroundAction]
+) -> tuple[set[tuple[str, ...]], str | None]:
+    """Apply ``actions`` to ``state`` (in place); returns the state and the first failure."""
+    for number, action in enumerate(actions, start=1):
+        schema = task.actions.get(action.name)
+        if schema is None or len(schema.parameters) != len(action.args):
+            return state, f"step {number} {action}: unknown action or wrong arity"
+        binding = dict(zip(schema.parameters, action.args, strict=True))
+        for positive, atom in schema.precondition:
+            fact = ground_atom(atom, binding)
+            holds = fact[1] == fact[2] if fact[0] == "=" and len(fact) == 3 else fact in state
+            if holds != positive:
+                return state, f"step {number} {action}: a precondition fails"
+        effects = [(positive, ground_atom(atom, binding)) for positive, atom in schema.effect]
+        state.difference_update(f for positive, f in effects if not positive)
+        state.update(f for positive, f in effects if positive)
+    return state, None
+
+
+def _achieved(
+    task: PddlTask,
+    plan: Sequence[GroundAction],
+    goals: Sequence[tuple[str, ...]],
+    kappa: Mapping[str, str],
+) -> list[int]:
+    """For each ground goal atom, the number of abstract steps after which its image first
+    holds (the plan's length when it never does)."""
+    images = [(g[0], *(kappa.get(o, o) for o in g[1:])) for g in goals]
+    state = set(task.facts)
+    found = [0 if image in state else -1 for image in images]
+    for number, action in enumerate(plan, start=1):
+        _advance(task, state, [action])
+        for g, image in enumerate(images):
+            if found[g] < 0 and image in state:
+                found[g] = number
+    return [f if f >= 0 else len(plan) for f in found]
+
+
+def _related(state: Iterable[tuple[str, ...]], agents: frozenset[str]) -> set[str]:
+    """The agents and every object a fact of ``state`` relates an agent to."""
+    found = set(agents)
+    for atom in state:
+        if agents.intersection(atom[1:]):
+            found.update(atom[1:])
+    return found
 
 
 def _isolated(h: Hierarchy) -> frozenset[str]:

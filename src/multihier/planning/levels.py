@@ -167,23 +167,32 @@ class Levels:
     def sealed(self, level: int, local: frozenset[Fact]) -> frozenset[Fact]:
         """``(p X)`` for each blocking fact ``(p v)`` of the ground with X = κ(v) sealed for
         ``p``: every navigation edge entering X from outside lands on a vertex with ``(p .)``."""
-        nu = self.h.abstraction(0, level).nu
+        nu = dict(self.h.abstraction(0, level).nu)
         holders: dict[str, set[str]] = {}
         for f in local:
             if f.predicate in self.blocking and len(f.args) == 1:
                 holders.setdefault(f.predicate, set()).add(f.args[0])
-        out: set[Fact] = set()
-        nav = self.region.navigation
-        edges = [e for e in self.region.ground.edges.values() if e.type in nav]
-        for p, vertices in holders.items():
-            candidates = {nu[v] for v in vertices if v in nu}
-            unsealed: set[str] = set()
-            for e in edges:
-                x = nu.get(e.ter)
-                if x in candidates and nu.get(e.ini) != x and e.ter not in vertices:
-                    unsealed.add(x)
-            out.update(Fact(p, (x,)) for x in candidates - unsealed)
-        return frozenset(out)
+        candidates = {p: {nu[v] for v in vs if v in nu} for p, vs in holders.items()}
+        anywhere = set().union(*candidates.values()) if candidates else set()
+        unsealed: dict[str, set[str]] = {p: set() for p in holders}
+        for ini, ter in self.navigation_pairs():
+            x = nu.get(ter)
+            if x in anywhere and nu.get(ini) != x:
+                for p, vs in holders.items():
+                    if ter not in vs:
+                        unsealed[p].add(x)
+        return frozenset(Fact(p, (x,)) for p, xs in candidates.items() for x in xs - unsealed[p])
+
+    def navigation_pairs(self) -> list[tuple[str, str]]:
+        """``(ini, ter)`` of every navigation edge of the region's ground."""
+        memo = self.region.memo
+        if "navigation pairs" not in memo:
+            nav = self.region.navigation
+            memo["navigation pairs"] = [
+                (e.ini, e.ter) for e in self.region.ground.edges.values() if e.type in nav
+            ]
+        pairs: list[tuple[str, str]] = memo["navigation pairs"]
+        return pairs
 
     def problem(self, level: int, kept: frozenset[str] | None) -> PlanningProblem:
         """The planning problem of ``level`` over the symbols ``kept`` (None: all)."""
@@ -230,7 +239,7 @@ class Levels:
     def with_objects(self, level: int, symbols: Iterable[str]) -> frozenset[str]:
         """``symbols`` of ``level`` and the objects they hold (:func:`object_closure`)."""
         graph = self.level_graph(level)
-        return object_closure(graph, symbols, self.level_navigable(level))
+        return object_closure(graph, symbols, self.level_navigable(level), self.region.ties)
 
     def level_graph(self, level: int) -> AnnotatedGraph:
         """The region's graph of ``level``."""

@@ -100,7 +100,7 @@ class PddlProblem:
     ``init`` holds the initial state's entries in order, ``goal`` the goal formula as read;
     ``static`` the predicates no action changes, ``navigation`` the static predicates read as
     navigation (see the module notes), ``agents`` the objects of the types every action takes
-    as a parameter (the robot); ``names`` maps a lower-case name to the text's spelling.
+    as a parameter (the robot); ``types`` each type's parent; ``names`` maps a lower-case name to the text's spelling.
     """
 
     domain_text: str
@@ -115,8 +115,17 @@ class PddlProblem:
     navigation: frozenset[str]
     agents: frozenset[str]
     names: Mapping[str, str]
+    types: Mapping[str, str | None]
     domain_sections: Mapping[str, list[SExpr]] = field(repr=False)
     problem_sections: Mapping[str, list[SExpr]] = field(repr=False)
+
+    def ancestors(self, kind: str) -> tuple[str, ...]:
+        """Return ``kind`` and the types above it, nearest first (``object`` left out)."""
+        found: list[str] = []
+        while kind and kind != "object" and kind not in found:
+            found.append(kind)
+            kind = self.types.get(kind) or ""
+        return tuple(found)
 
     def spelled(self, name: str) -> str:
         """Return ``name`` as the PDDL text spells it (itself when the text lacks it)."""
@@ -192,6 +201,7 @@ def read_pddl(
         navigation=navigation,
         agents=agents,
         names=names,
+        types=dom.types,
         domain_sections=dom.sections,
         problem_sections=prob,
     )

@@ -30,6 +30,7 @@ from multihier.model.abstraction import Abstraction
 from multihier.model.graph import AnnotatedGraph
 from multihier.model.hierarchy import Hierarchy, HierarchyKind
 from multihier.model.multiah import MultiAHGraph
+from multihier.planning.construct import OBJECT_EDGE_TYPES
 from multihier.planning.domain import Domain
 
 
@@ -53,17 +54,31 @@ def navigable(graph: AnnotatedGraph, nav_types: Collection[str]) -> frozenset[st
     return frozenset(out)
 
 
+def tie_types(graph: AnnotatedGraph, navigation: Collection[str]) -> frozenset[str]:
+    """The edge types of ``graph`` that tie an object to where it is: those of
+    :data:`~multihier.planning.construct.OBJECT_EDGE_TYPES` (``at``, ``in``, ``holds``; not
+    ``opens``, which ties a key to a door far away) it has, else every non-navigation type."""
+    present = {e.type for e in graph.edges.values()}
+    ties = present & set(OBJECT_EDGE_TYPES)
+    return frozenset(ties or present - set(navigation))
+
+
 def object_closure(
-    graph: AnnotatedGraph, vertices: Iterable[str], navigable_vertices: Collection[str]
+    graph: AnnotatedGraph,
+    vertices: Iterable[str],
+    navigable_vertices: Collection[str],
+    ties: Collection[str],
 ) -> frozenset[str]:
-    """``vertices`` and every object reachable from them over edges of any type (either
-    direction) through objects only: the key box at a kept place and the key in it, the
-    person at a kept place and the key they hold."""
+    """``vertices`` and every object reachable from them over edges of the ``ties`` types
+    (either direction) through objects only: the key box at a kept place and the key in it,
+    the person at a kept place and the key they hold."""
     out = set(vertices)
     stack = list(out)
     while stack:
         v = stack.pop()
         for e in (*graph.out_edges(v), *graph.in_edges(v)):
+            if e.type not in ties:
+                continue
             w = e.ter if e.ini == v else e.ini
             if w not in out and w not in navigable_vertices:
                 out.add(w)
@@ -324,6 +339,8 @@ class Region:
 
     ``ground`` is the world's ground restricted to ``keep`` (all of it when ``keep`` is None);
     ``hierarchy`` the planning hierarchy restricted likewise (None when planning flat).
+    ``navigation`` are the navigation edge types, ``navigable`` the vertices with such an edge,
+    ``ties`` the edge types that tie objects to where they are (:func:`tie_types`).
     ``memo`` holds what planners derive from the region once (state abstractions, lifted facts).
     """
 
@@ -332,6 +349,7 @@ class Region:
     keep: frozenset[str] | None
     navigation: frozenset[str]
     navigable: frozenset[str]
+    ties: frozenset[str]
     memo: dict[Any, Any] = field(default_factory=dict)
 
 
@@ -370,6 +388,11 @@ DEFAULT_CACHE = RegionCache()
 """The cache :func:`region` uses unless given another."""
 
 
+def _per_hierarchy(key: Any) -> bool:
+    """Whether a memo entry depends on the hierarchy (its key names a level)."""
+    return isinstance(key, tuple) and any(isinstance(k, int) for k in key)
+
+
 def region(
     model: MultiAHGraph,
     domain: Domain,
@@ -392,7 +415,9 @@ def region(
         h = base.hierarchy
         if h is not None:
             h = isolate(h, isolated, base.navigation)
-        made = Region(base.ground, h, keep, base.navigation, base.navigable)
+        made = Region(base.ground, h, keep, base.navigation, base.navigable, base.ties)
+        # what depends on the ground alone is shared (the local facts, the navigation edges)
+        made.memo.update((k, v) for k, v in base.memo.items() if not _per_hierarchy(k))
     else:
         ground = model.ground if keep is None else model.ground.subgraph(keep)
         h = None
@@ -400,6 +425,13 @@ def region(
             full = model.hierarchy(hierarchy)
             h = full if keep is None else restrict_hierarchy(full, keep)
         nav_types = navigation_types(ground, domain)
-        made = Region(ground, h, keep, nav_types, navigable(ground, nav_types))
+        made = Region(
+            ground,
+            h,
+            keep,
+            nav_types,
+            navigable(ground, nav_types),
+            tie_types(ground, nav_types),
+        )
     cache.put(model, key, made)
     return made

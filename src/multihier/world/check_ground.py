@@ -9,7 +9,6 @@ that reports every detail.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from types import MappingProxyType
 from typing import Any
@@ -119,7 +118,7 @@ class GroundChecker(Checker):
             self.p.add(line, element, f"at must have 2 or 3 numbers, got {len(value)}")
             return None
         for c in value:
-            if isinstance(c, bool) or not isinstance(c, int | float) or not math.isfinite(c):
+            if not finite(c):
                 self.p.add(line, element, f"at must hold finite numbers, got {describe(c)}")
                 return None
         return tuple(float(c) for c in value)
@@ -274,7 +273,7 @@ class GroundChecker(Checker):
         if isinstance(value, bool) or not isinstance(value, int | float):
             self.p.add(line, element, f"weight must be a number, got {describe(value)}")
             return None
-        if not math.isfinite(value) or value < 0:
+        if not finite(value) or value < 0:
             self.p.add(line, element, f"weight must be a finite number >= 0, got {value!r}")
             return None
         return float(value)

@@ -9,6 +9,7 @@ subclasses in :mod:`multihier.world.check_ground` and :mod:`multihier.world.chec
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -123,9 +124,14 @@ def subject(element: str, what: str) -> str:
     return what + " "
 
 
+_FLOAT_MAX = int(sys.float_info.max)
+
+
 def finite(value: Any) -> bool:
-    """True for a finite int or float (not a bool)."""
-    return (type(value) is float and math.isfinite(value)) or type(value) is int
+    """True for a finite float or an int that a float can hold (not a bool)."""
+    if type(value) is float:
+        return math.isfinite(value)
+    return type(value) is int and -_FLOAT_MAX <= value <= _FLOAT_MAX
 
 
 #: How deeply annotation values may nest.

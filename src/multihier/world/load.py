@@ -45,8 +45,8 @@ def load_world(path: str | Path) -> World:
     path = Path(path)
     try:
         data = path.read_bytes()
-    except OSError as e:
-        reason = e.strerror or type(e).__name__
+    except (OSError, ValueError) as e:  # ValueError: a NUL character in the path
+        reason = (e.strerror if isinstance(e, OSError) else None) or str(e)
         if path.is_dir():
             reason = "is a directory, not a world file"
         raise WorldFileError([f"{path}:1: world file: cannot read: {reason}"]) from None

@@ -155,6 +155,9 @@ class _Error(yaml.MarkedYAMLError):
         super().__init__(problem=problem, problem_mark=cast(Any, event.start_mark))
 
 
+#: How many resolved plain scalars one reading remembers.
+_MAX_RESOLVED = 100_000
+
 _NO_KEY: Any = object()  # a mapping frame awaits its next key
 _SKIP: Any = object()  # the key was refused: drop its value
 _MERGE_KEY: Any = object()  # the key is ``<<``: its value is merged in
@@ -202,6 +205,10 @@ class _Reader:
         map_start, seq_start = MappingStartEvent, SequenceStartEvent
         map_end, seq_end = MappingEndEvent, SequenceEndEvent
         first_chars, no_key = self._first, _NO_KEY
+        # Plain scalars that need resolving (numbers, booleans, null) and what they resolved
+        # to: the same text always resolves the same way, and large worlds repeat coordinates
+        # and weights a lot.
+        resolved: dict[str, tuple[Any, str]] = {}
         new_dict, new_list = dict.__new__, list.__new__
         stack: list[tuple[Any, ...]] = []
         container: Any = None  # the collection being filled (None: none yet)
@@ -215,10 +222,16 @@ class _Reader:
             cls = type(ev)
             if cls is scalar_event:
                 text = ev.value
-                if ev.tag is None and (not ev.implicit[0] or text[:1] not in first_chars):
+                if ev.tag is not None:
+                    value, tag = self._scalar(ev)
+                elif not ev.implicit[0] or text[:1] not in first_chars:
                     value, tag = text, _STR
+                elif text in resolved:
+                    value, tag = resolved[text]
                 else:
                     value, tag = self._scalar(ev)
+                    if len(resolved) < _MAX_RESOLVED:
+                        resolved[text] = (value, tag)
                 if ev.anchor is not None:
                     self._anchor(ev.anchor, value, ev)
                 line = ev.start_mark.line + 1

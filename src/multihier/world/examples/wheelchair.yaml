@@ -205,12 +205,12 @@ hierarchies:
           - {id: b5, members: [a23, a24, a10]}
           - {id: b6, members: [a25, a11, a12]}
           - {id: b7, members: [a26, a13, a14]}
-          - {id: b8, members: [a27, a28, a15, a16, a17, a18]}
+          - {id: b8, members: [a27, a15, a16]}
+          - {id: b9, members: [a28, a17, a18]}
       - name: L3
         groups:
           - {id: c1, members: [b1, b2]}
-          - {id: c2, members: [b3, b4, b5]}
-          - {id: c3, members: [b6, b7, b8]}
+          - {id: c2, members: [b3, b4, b5, b6, b7, b8, b9]}
 
   - name: user
     kind: communication
