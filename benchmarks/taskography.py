@@ -156,7 +156,7 @@ def main(argv: list[str] | None = None) -> int:
         rows: list[dict[str, Any]] = []
         for path in problems(folder, None if args.all else args.per_domain):
             problem = path.read_text(encoding="utf-8")
-            row = {
+            row: dict[str, Any] = {
                 "problem": f"{name}/{path.name}",
                 "lama": flat_run("lama-first", domain, problem, args.cap),
                 "default": flat_run(DEFAULT_SEARCH, domain, problem, args.cap),

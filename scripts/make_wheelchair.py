@@ -128,6 +128,7 @@ class Builder:
         label: str,
         at: tuple[float, float],
         state: str | None = None,
+        *,
         goal: bool = False,
     ) -> None:
         """Add a vertex line (``goal``: the place one goes to in its room, see docs/worlds.md)."""

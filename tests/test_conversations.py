@@ -107,7 +107,7 @@ def test_office_final_plan_is_the_texts(office_replies: tuple[World, list[Report
     world, reports = office_replies
     final = reports[-1]
     assert final.final
-    assert ground_path(final) == "h1 h2 ec1 ec2 ec3 ec4 ec5 l2".split()
+    assert ground_path(final) == ["h1", "h2", "ec1", "ec2", "ec3", "ec4", "ec5", "l2"]
     labels = [final.actions[0].labels[0], *(a.labels[1] for a in final.actions)]
     assert labels == [
         "Hall's desk",
@@ -244,3 +244,30 @@ def test_wheelchair_final_plan_reads_as_the_text_and_is_valid(
     assert people == ["ASK Mary for key1", "UNLOCK door of office 9"]
     assert ground_path(final)[-1] == "desk"
     assert_valid(world, final)
+
+
+@pytest.mark.slow
+def test_demo_plays_both_conversations() -> None:
+    import typer
+    from typer.testing import CliRunner
+
+    from multihier.cli.talk import register
+
+    app = typer.Typer()
+    register(app)
+
+    @app.callback()
+    def main() -> None:
+        """multihier (test)."""
+
+    result = CliRunner().invoke(app, ["demo"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    out = result.stdout
+    for conversation in (OFFICE, WHEELCHAIR):
+        assert conversation.title in out
+        for command in conversation.commands:
+            assert f"{conversation.person}> {command}" in out
+    assert "(GO {Hall, East Corridor} {East Corridor, Room 3})" in out
+    assert "ASK {Mark, Mary} for a Key" in out
+    assert "GO to entrance offices 7, 8, 9, 18, 17, 16, 15, 14, 13, 12" in out
+    assert "error" not in out.lower()

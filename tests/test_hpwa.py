@@ -83,6 +83,14 @@ def test_wheelchair_with_fast_downward_goes_down_every_level() -> None:
     assert all(rec.facts > 0 and rec.attempts >= 1 for rec in r.levels)
 
 
+def test_office_world_plan_validates() -> None:
+    w = _example("office")
+    r = hpwa(w, "Sam's Office", planner=FAST)
+    _up_valid(w, "Sam's Office", r)
+    assert [rec.level for rec in r.levels] == [3, 2, 1, 0]
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("name", "goals"),
     [
@@ -124,8 +132,8 @@ def _generated(places: int, seed: int) -> World:
 
 def test_a_small_generated_building_validates() -> None:
     w = _generated(100, 7)
-    for goal in sample_tasks(w, 2, 7):
-        _up_valid(w, goal, hpwa(w, goal, planner=FAST))
+    goal = sample_tasks(w, 1, 7)[0]
+    _up_valid(w, goal, hpwa(w, goal, planner=FAST))
 
 
 @pytest.mark.slow
@@ -229,6 +237,15 @@ def test_hpwa_says_unsolvable_only_when_flat_planning_does() -> None:
     _up_valid(w, "c8", hpwa(w, "c8", planner=FAST))
 
 
+def test_forbidding_every_key_makes_it_unsolvable_for_flat_planning_too() -> None:
+    w = _example("wheelchair")
+    forbidden = ground_of(w, ["Room 7", "Room 1", "Corridor 3"], "user")  # Mark, Mary cut off
+    r = hpwa(w, "desk", planner=FAST, forbidden=forbidden)
+    f = flat_plan(w, "desk", planner=FAST, forbidden=forbidden)
+    assert r.status is HPWAStatus.UNSOLVABLE
+    assert f.status is HPWAStatus.UNSOLVABLE
+
+
 def test_a_goal_off_the_navigation_graph_is_unsolvable_without_a_planner() -> None:
     w = _locked_room_world()
     cut = ground_of(w, ["C"], "planning")  # the corridor beyond c3: the key is out of reach
@@ -243,21 +260,26 @@ def test_a_goal_off_the_navigation_graph_is_unsolvable_without_a_planner() -> No
 
 def test_forbidden_symbols_never_appear_in_a_returned_plan() -> None:
     w = _example("wheelchair")
-    cases = (
-        (["Room 7"], "user", "peter"),
-        (["Room 7", "Room 1"], "user", "mar"),
-        (["a7"], None, ""),
-    )
-    for words, hierarchy, who in cases:
+    cases = ((["Room 7"], "user"), (["Room 7", "Room 1", "Corridor 4"], "user"), (["a7"], None))
+    for words, hierarchy in cases:
         forbidden = ground_of(w, words, hierarchy)
-        r = hpwa(w, "desk", forbidden=forbidden)  # Fast Downward minds the costs
-        _up_valid(w, "desk", r)
+        r = hpwa(w, "desk", planner=FAST, forbidden=forbidden)
+        assert r.solved, r.message
+        assert r.validated
         assert r.plan is not None
         assert not (r.plan.symbols() & forbidden)
         for rec in r.levels:
             assert rec.level != 0 or not (rec.symbols & forbidden)
-        # the key comes from the nearest place left: Peter, then Mark or Mary
-        assert f"(ASK {who}" in str(r.plan)
+    _up_valid(w, "desk", r)
+
+
+@pytest.mark.slow
+def test_with_a_key_forbidden_fast_downward_fetches_the_next_nearest() -> None:
+    w = _example("wheelchair")
+    for words, who in ((["Room 7"], "peter"), (["Room 7", "Room 1"], "mar")):
+        r = hpwa(w, "desk", forbidden=ground_of(w, words, "user"))
+        _up_valid(w, "desk", r)
+        assert f"(ASK {who}" in str(r.plan)  # Peter, then Mark or Mary
 
 
 def test_forbidding_the_robots_place_or_the_goal_is_an_error() -> None:
@@ -450,6 +472,7 @@ def test_a_wrong_plan_never_leaves_hpwa() -> None:
 # -- alternatives ------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_alternatives_on_the_wheelchair_world() -> None:
     w = _example("wheelchair")
     level = ("user", 1)

@@ -4,8 +4,11 @@ and the goal rule (interaction/goal.py)."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+import typer
+from typer.testing import CliRunner
 
 from multihier.errors import MultihierError, UnknownSymbolError
 from multihier.interaction.goal import GoalError, distances, goal_candidates
@@ -81,7 +84,7 @@ def test_a_bad_command_says_why_and_changes_nothing(planned: Session) -> None:
     before = session.state
     for text, why in (
         ("go to Narnia", "unknown symbol 'Narnia'"),
-        ("go to Sams Offise", "did you mean"),
+        ("go to Room 5", "did you mean"),
         ("explode", "unknown command"),
         ("avoid Hall's desk", "the robot is there"),
         ("avoid Sam's Office", "holds the goal"),
@@ -99,7 +102,7 @@ def test_a_corrected_typo_is_said(office: World) -> None:
     session = Session(office)
     reply = session.apply("go to Sam's Ofice")
     assert reply.ok
-    assert "read \"Sam's Ofice\" as \"Sam's Office\"" in reply.message
+    assert 'read "Sam\'s Ofice" as "Sam\'s Office"' in reply.message
 
 
 # -- the state after a goal -------------------------------------------------------------------
@@ -188,7 +191,7 @@ def test_accept_refines_to_the_ground_and_finish_ends_the_talk(planned: Session)
 
 def test_choose_needs_a_possibility(planned: Session) -> None:
     session = fresh(planned)
-    reply = session.apply("choose Desk")
+    reply = session.apply("choose Hall's desk")
     assert not reply.ok
     assert "no possibility" in reply.message
 
@@ -238,7 +241,7 @@ class CountingPlanner:
     def __init__(self) -> None:
         self.calls = 0
 
-    def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:
+    def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:  # noqa: ARG002
         self.calls += 1
         status = PlannerStatus.TIMEOUT if "slow" in problem_pddl else PlannerStatus.SOLVED
         return PlannerResult(status, (), 0.0, 1.0, self.name)
@@ -312,13 +315,102 @@ def test_an_unreachable_place_is_no_candidate_and_doors_come_last() -> None:
     ground, person = small_world()
     found = goal_candidates(ground, person.ground_vertices("room"), robot="a", person=person)
     assert found == ["c", "b"]  # the desk cannot be reached; the entrance is a doorway
-    assert distances(ground, "a") == {"a": 1.0 - 1.0, "b": 1.0, "c": 2.0}
+    assert distances(ground, "a") == {"a": 0.0, "b": 1.0, "c": 2.0}
     with pytest.raises(GoalError):
         goal_candidates(ground, {"x"}, robot="a", person=person)
     assert issubclass(GoalError, MultihierError)
 
 
-def test_the_robots_own_place_comes_last() -> None:
+def test_the_robot_stays_where_it_is_when_its_place_qualifies(office: World) -> None:
     ground, person = small_world()
-    found = goal_candidates(ground, {"a", "c"}, robot="a", person=person)
-    assert found == ["c", "a"]
+    assert goal_candidates(ground, {"a", "c"}, robot="a", person=person) == ["a", "c"]
+    assert goal_candidates(ground, {"a", "b"}, robot="b", person=person) == ["a", "b"]
+    session = Session(office)
+    reply = session.apply("go to Hall")  # the robot is at Hall's desk
+    assert reply.ok
+    assert session.state.goal == "h1"
+    assert reply.report is not None
+    assert reply.report.plan == "{}"
+    assert "nothing to do" in reply.message
+
+
+# -- the command line: talk, session, demo -------------------------------------------------------
+
+
+def cli_app() -> typer.Typer:
+    from multihier.cli.talk import register
+
+    app = typer.Typer()
+    register(app)
+
+    @app.callback()
+    def main() -> None:
+        """multihier (test)."""
+
+    return app
+
+
+def test_session_plays_a_script(tmp_path: Path) -> None:
+    script = tmp_path / "talk.txt"
+    script.write_text(
+        "# the mail clerk\ngo to Sam's Office\n\navoid West Corridor, Room 2\nfinish\n",
+        encoding="utf-8",
+    )
+    result = CliRunner().invoke(
+        cli_app(), ["session", "--example", "office", "--script", str(script)]
+    )
+    assert result.exit_code == 0, result.output
+    out = result.stdout
+    assert out.count("you> ") == 3
+    assert "(GO b1 b2) (GO b2 b3)" in out
+    assert "Sam's Office Entrance B" in out
+
+
+def test_session_json_has_one_entry_per_command(tmp_path: Path) -> None:
+    script = tmp_path / "talk.txt"
+    script.write_text("go to Sam's Office\ngo to Narnia\ntable\n", encoding="utf-8")
+    result = CliRunner().invoke(
+        cli_app(), ["session", "--example", "office", "--script", str(script), "--json"]
+    )
+    assert result.exit_code == 2  # one command failed
+    assert "1 of 3 commands failed" in result.stderr
+    entries = json.loads(result.stdout)
+    assert [e["command"] for e in entries] == ["go to Sam's Office", "go to Narnia", "table"]
+    assert [e["ok"] for e in entries] == [True, False, True]
+    first = entries[0]
+    level1 = first["report"]["views"][1]
+    assert level1["schemas"][0]["name"] == "go"
+    assert "Hall" in level1["schemas"][0]["args"][0]
+    assert first["plan"]["level"] == 3
+    assert first["plan"]["actions"][0]["args"] == ["c1", "c2"]
+    assert entries[1]["report"] is None
+    assert entries[1]["plan"] is None
+
+
+def test_session_needs_a_readable_script(tmp_path: Path) -> None:
+    result = CliRunner().invoke(
+        cli_app(), ["session", "--example", "office", "--script", str(tmp_path / "none.txt")]
+    )
+    assert result.exit_code == 2
+    assert "cannot read" in result.stderr
+
+
+def test_talk_answers_each_line_until_quit() -> None:
+    result = CliRunner().invoke(
+        cli_app(), ["talk", "--example", "office"], input="help\ngo to Sam's Office\nquit\n"
+    )
+    assert result.exit_code == 0, result.output
+    assert "go to X" in result.stdout
+    assert "(GO c1 c2)" in result.stdout
+
+
+def test_completion_of_command_words_and_labels(office: World) -> None:
+    from multihier.cli.talk import Completer
+    from multihier.interaction.commands import Vocabulary
+
+    completer = Completer(Vocabulary(office.model, office.model.hierarchy("employee")))
+    assert "another" in completer.candidates("ano")
+    assert "go to Sam's Office" in completer.candidates("go to Sam")
+    assert " East Corridor" in completer.candidates("via Hall, East")
+    assert completer.complete("acc", 0) == "accept"
+    assert completer.complete("acc", 1) is None

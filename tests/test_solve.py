@@ -12,12 +12,8 @@ from typer.testing import CliRunner
 from multihier.cli.common import guarded
 from multihier.cli.solve import solve
 from multihier.errors import MultihierError
-from multihier.planning.hpwa_pddl import (
-    abstract_domain,
-    level_problem,
-    pddl_hierarchy,
-    solve_pddl,
-)
+from multihier.planning.hpwa_pddl import pddl_hierarchy, solve_pddl
+from multihier.planning.pddl_abstract import abstract_domain, level_problem
 from multihier.planning.pddl_graph import pddl_graph, read_pddl
 from multihier.planning.planners import (
     PddlTask,
@@ -121,15 +117,18 @@ def test_hierarchy_groups_objects_with_their_room() -> None:
 def test_abstract_domain_and_level_problem_are_untyped_and_mapped() -> None:
     p = read_pddl(DOMAIN, PROBLEM)
     domain = abstract_domain(p)
-    assert "- room" not in domain and "(:types" not in domain
+    assert "- room" not in domain
+    assert "(:types" not in domain
     assert "(conn ?a ?b)" in domain
     kappa = {o: "s1" if o in ("r1", "r2") else "s2" for o in p.objects}
     text = level_problem(p, kappa, {"s1"})
     assert "(:objects s1)" in text
-    assert "(conn s1 s1)" in text and "s2" not in text.split("(:goal")[0]
+    assert "(conn s1 s1)" in text
+    assert "s2" not in text.split("(:goal")[0]
     assert "(:goal (onto s2 s2))" in text
     ground = level_problem(p, None, {"r1", "r2", "bot", "cup", "r4"})
-    assert "r3" not in ground.split("(:goal")[0] and "cup - item" in ground
+    assert "r3" not in ground.split("(:goal")[0]
+    assert "cup - item" in ground
 
 
 @pytest.mark.parametrize(
@@ -161,7 +160,8 @@ def test_malformed_domain_names_the_domain_file() -> None:
 def test_solve_finds_a_valid_plan_and_reports_every_level() -> None:
     result = solve_pddl(DOMAIN, PROBLEM, max_children=2, top_size=2, variant="levels")
     assert result.solved, result.message
-    assert result.validated and not result.fell_back_flat
+    assert result.validated
+    assert not result.fell_back_flat
     steps = [(a.name, a.args) for a in result.actions]
     assert PddlTask(DOMAIN, PROBLEM).replay(steps) is None
     assert result.cost == len(steps)
@@ -229,8 +229,10 @@ def test_a_region_that_cannot_be_refined_is_widened_to_a_valid_plan() -> None:
     assert result.solved, result.message
     assert PddlTask(DOMAIN, LONG).replay((a.name, a.args) for a in result.actions) is None
     ground = result.levels[-1]
-    assert ground.level == 0 and not result.fell_back_flat
-    assert "r5" in ground.symbols and "r8" not in ground.symbols
+    assert ground.level == 0
+    assert not result.fell_back_flat
+    assert "r5" in ground.symbols
+    assert "r8" not in ground.symbols
     assert any(b.startswith("widen:") for b in ground.backtracking)
     assert planner.calls.count("ground") >= 2
 
@@ -263,7 +265,7 @@ def _taskography(domain: str, number: int) -> tuple[str, str]:
     [
         ("taskographyv2tiny1", 2),
         ("taskographyv2medium1", 3),
-        ("taskographyv3tiny10bagslots3", 4),
+        pytest.param("taskographyv3tiny10bagslots3", 4, marks=pytest.mark.slow),
     ],
 )
 def test_solve_taskography_problems(domain: str, number: int) -> None:
@@ -317,7 +319,8 @@ def test_cli_json_is_the_plan_json_with_levels(tmp_path: Path) -> None:
     assert code == 0
     data = json.loads(out)
     assert set(data) >= {"status", "plan", "cost", "seconds", "planner", "levels"}
-    assert data["status"] == "solved" and data["planner"] == "fast-downward"
+    assert data["status"] == "solved"
+    assert data["planner"].startswith("fast-downward")
     assert {"action", "args", "labels", "performer", "pddl"} <= set(data["plan"][0])
     assert [r["level"] for r in data["levels"]] == [0]
 
@@ -336,7 +339,8 @@ def test_cli_malformed_pddl_is_one_line(tmp_path: Path) -> None:
     code, _, err = _invoke(domain, problem)
     assert code == 2
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"error: {problem}: unbalanced")
+    assert len(lines) == 1
+    assert lines[0].startswith(f"error: {problem}: unbalanced")
 
 
 def test_cli_unsolvable_exits_1_with_the_status(tmp_path: Path) -> None:
@@ -350,4 +354,5 @@ def test_cli_unsolvable_exits_1_with_the_status(tmp_path: Path) -> None:
 def test_cli_unknown_planner_is_one_line(tmp_path: Path) -> None:
     code, _, err = _invoke(*_write(tmp_path), "--planner", "fast-downwards")
     assert code == 2
-    assert "fast-downward" in err and len(err.strip().splitlines()) == 1
+    assert "fast-downward" in err
+    assert len(err.strip().splitlines()) == 1

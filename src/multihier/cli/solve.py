@@ -18,8 +18,7 @@ from typing import Annotated
 import typer
 
 from multihier.cli.common import CommandLineError
-from multihier.planning.hpwa_pddl import SolveResult, solve_pddl
-from multihier.planning.planners import DEFAULT_PLANNER
+from multihier.planning.hpwa_pddl import DEFAULT_SOLVE_PLANNER, SolveResult, solve_pddl
 
 EXIT_NOT_SOLVED = 1
 
@@ -39,8 +38,14 @@ def solve(
     domain: Annotated[Path, typer.Argument(metavar="DOMAIN.pddl", help="The PDDL domain.")],
     problem: Annotated[Path, typer.Argument(metavar="PROBLEM.pddl", help="The PDDL problem.")],
     planner: Annotated[
-        str, typer.Option("--planner", "-p", help="The embedded planner (registry name).")
-    ] = DEFAULT_PLANNER,
+        str,
+        typer.Option(
+            "--planner",
+            "-p",
+            help="The embedded planner: a registry name, or fast-downward:SEARCH (an alias "
+            "such as lama-first, or a search expression).",
+        ),
+    ] = DEFAULT_SOLVE_PLANNER,
     flat: Annotated[
         bool, typer.Option("--flat", help="Plan the ground problem in one go, without HPWA.")
     ] = False,

@@ -82,7 +82,9 @@ QUIT = ("quit", "exit", "bye")
 def script_lines(text: str) -> list[str]:
     """The commands of a script: its lines without blank ones and ``#`` comment lines."""
     return [
-        line.strip() for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")
+        line.strip()
+        for line in text.splitlines()
+        if line.strip() and not line.lstrip().startswith("#")
     ]
 
 
@@ -123,7 +125,7 @@ class Completer:
 
     def candidates(self, line: str) -> list[str]:
         """Completions of the last piece of ``line`` (after the last comma)."""
-        head, comma, piece = line.rpartition(",")
+        _, comma, piece = line.rpartition(",")
         lead = piece[: len(piece) - len(piece.lstrip())]
         piece = piece.lstrip()
         if not comma:

@@ -12,8 +12,8 @@ should go to the one a person goes *to*, not to a doorway it passes. The rule, i
    of its symbol at level 1 of the person's hierarchy, with the word corridor): the desk, the
    inside of a room; then the other places; then doors.
 3. Within each of these, the cheapest to reach from the robot first (nav weights, doors passable,
-   forbidden vertices left out); places that cannot be reached at all are not candidates; the
-   robot's own place comes last.
+   forbidden vertices left out), so that the robot stays where it is when that place qualifies;
+   places that cannot be reached at all are not candidates.
 
 :func:`goal_candidates` gives every candidate in that order: the session plans for the first
 and, when the planner finds it unreachable, tries the next.
@@ -99,7 +99,7 @@ def goal_candidates(
             f"{person.label(robot) if person is not None else robot!r}"
         )
 
-    def rank(v: str) -> tuple[int, int, float, str]:
+    def rank(v: str) -> tuple[int, float, str]:
         vertex = vertices[v]
         words = f"{vertex.id.replace('_', ' ')} {vertex.label or ''}"
         upper = person.supervertex(v, 1) if person is not None and person.height >= 1 else None
@@ -114,6 +114,6 @@ def goal_candidates(
             tier = 2
         else:
             tier = 3
-        return (int(v == robot and len(reachable) > 1), tier, reach[v], v)
+        return (tier, reach[v], v)
 
     return sorted(reachable, key=rank)

@@ -35,8 +35,8 @@ The phases of Sec. III-A and what the person can do:
   same steps are shown with it as one schema ("ASK {Mark, Mary} for a Key").
 - ``choose X``: keep the possibilities of the current plan that involve X and refine to the
   ground; from then on, planning stays within the region of the chosen plan (its symbols at
-  the person's level). On a single abstract plan, the other members of the sets X is in are
-  left out of that region.
+  the person's level). On a single abstract plan, the members of the sets X is in that are in
+  no other set of the schema are left out of that region.
 - ``accept``: plan to the ground within the region of the current plan, which stays the region.
 - ``finish``: the final ground plan, every step in the person's labels and abbreviated.
 """
@@ -44,6 +44,7 @@ The phases of Sec. III-A and what the person can do:
 from __future__ import annotations
 
 import math
+import time
 from collections import OrderedDict, deque
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import replace
@@ -89,9 +90,12 @@ from multihier.world import World
 FORMAT = "multihier-session/1"
 
 #: The planner a session uses unless told otherwise: Fast Downward with an optimal search, so
-#: that "the next plan by cost" means what it says (on small problems it costs no more time).
+#: that "the next plan by cost" means what it says (on small problems it costs no more time
+#: than the greedy search), falling back to the greedy search of the registry's
+#: ``fast-downward`` when the optimal one finds nothing within :data:`OPTIMAL_BUDGET` seconds.
 DEFAULT_PLANNER = "fast-downward-optimal"
 OPTIMAL_SEARCH = "astar(lmcut())"
+OPTIMAL_BUDGET = 2.0
 
 #: How many alternatives beyond the next one ``another`` asks for, to find plans of equal cost.
 LOOKAHEAD = 1
@@ -135,11 +139,35 @@ class MemoPlanner:
         return result
 
 
+class FallbackPlanner:
+    """A planner tried first within a budget, another one with the time left if it fails."""
+
+    def __init__(self, name: str, first: Planner, then: Planner, budget: float) -> None:
+        self.name = name
+        self.first = first
+        self.then = then
+        self.budget = budget
+
+    def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:
+        """The first planner's result when it ends within its budget, else the second's."""
+        start = time.perf_counter()
+        result = self.first.solve(domain_pddl, problem_pddl, min(timeout, self.budget))
+        if result.status is not PlannerStatus.TIMEOUT:
+            return replace(result, planner=self.name)
+        left = timeout - (time.perf_counter() - start)
+        if left <= 0:
+            return replace(result, planner=self.name)
+        second = self.then.solve(domain_pddl, problem_pddl, left)
+        return replace(second, seconds=time.perf_counter() - start, planner=self.name)
+
+
 def make_planner(name: str) -> Planner:
     """The planner called ``name``: a registry name, or ``fast-downward-optimal`` (Fast
-    Downward with the search :data:`OPTIMAL_SEARCH`)."""
+    Downward with the search :data:`OPTIMAL_SEARCH` for :data:`OPTIMAL_BUDGET` seconds, then
+    the registry's ``fast-downward``)."""
     if name == DEFAULT_PLANNER:
-        return GuardedPlanner(name, FastDownwardPlanner(OPTIMAL_SEARCH, name=name))
+        optimal = GuardedPlanner(name, FastDownwardPlanner(OPTIMAL_SEARCH, name=name))
+        return FallbackPlanner(name, optimal, get_planner("fast-downward"), OPTIMAL_BUDGET)
     return get_planner(name)
 
 
@@ -188,6 +216,7 @@ class Session:
         self._navigable = navigable(model.ground, self._navigation)
         self._blocking = blocking_predicates(self.domain)
         self._openers = _openers(self.domain, self._blocking)
+        self._walls = _walls(self.domain, self._init, self._blocking)
         self._reach = distances(model.ground, world.robot)
         self.state = SessionState(level=self.planning.height, shown=min(1, self.person.height))
         self.undo_stack: list[SessionState] = []
@@ -368,11 +397,15 @@ class Session:
             if self._mergeable(state, [*bundle, other]):
                 bundle.append(other)
         new = state.with_(
-            options=tuple(bundle),
+            options=tuple(replace(o, notes=()) for o in bundle),
             seen=tuple(sorted(seen)),
             accepted=False,
         )
-        return self._answer(new)
+        level = self.person.level_names[state.shown]
+        note = f"the next plan by cost that reads differently in your words ({level})"
+        if len(bundle) > 1:
+            note += f"; {len(bundle)} plans of the same cost, shown as one"
+        return self._answer(new, [note])
 
     def _choose(self, command: Command) -> tuple[SessionState | None, Reply]:
         matches = self.vocabulary.resolve_all(command.words)
@@ -562,8 +595,7 @@ class Session:
         for action in schema.actions:
             for j in self._openers.get(action.name, ()):
                 opened |= action.args[j]
-        closed = {f.args[0] for f in self._init if f.predicate in self._blocking and f.args}
-        walls = (closed & inside) - opened
+        walls = (self._walls & inside) - opened
         return _reaches(self.world.model.ground, robot, goal, inside - walls, self._navigation)
 
     def _level_seeing(self, forbidden: frozenset[str]) -> int:
@@ -604,24 +636,23 @@ class Session:
 
     def _left_out(self, state: SessionState, matches: Sequence[SymbolMatch]) -> frozenset[str]:
         """For ``choose`` on one plan: the ground of the other members of the sets of the
-        shown schema that hold the chosen symbols."""
+        shown schema that hold the chosen symbols, when they are in no other set (the robot's
+        place and the goal stay)."""
         report = self._report(state)
         assert report is not None
         labels = {m.label for m in matches}
-        others: set[str] = set()
-        for view in report.view().actions:
-            for members in () if view is None else view.args:
-                if labels & set(members):
-                    others |= set(members) - labels
-        if not others and not any(
-            labels & set(members)
+        sets = [
+            set(members)
             for view in report.view().actions
             if view is not None
             for members in view.args
-        ):
+        ]
+        if not any(labels & members for members in sets):
             raise CommandError(f"{', '.join(sorted(labels))} is no possibility of the plan")
+        with_chosen = set().union(*(m for m in sets if labels & m)) - labels
+        elsewhere = set().union(*(m for m in sets if not labels & m))
         out: set[str] = set()
-        for label in others:
+        for label in with_chosen - elsewhere:
             for s in self.person.find(label):
                 out |= self.person.ground_vertices(s)
         out -= {self.world.robot, state.goal or ""}
@@ -794,6 +825,41 @@ def _openers(domain: Domain, blocking: frozenset[str]) -> dict[str, tuple[int, .
         if found:
             out[name] = tuple(sorted(found))
     return out
+
+
+def _walls(domain: Domain, init: frozenset[Fact], blocking: frozenset[str]) -> frozenset[str]:
+    """The vertices with a blocking fact that no action removes for free: an action is free
+    when it needs no fact that some action adds (other than the robot's place) and its
+    conditions on blocking facts hold of the vertex. A closed door is no wall (it is opened
+    on the way); a locked one is (it takes a key)."""
+    added = {
+        lit.predicate
+        for op in domain.operators.values()
+        for lit in op.effects or ()
+        if lit.positive
+    } - {domain.robot_at}
+    facts: dict[str, set[str]] = {}
+    for f in init:
+        if f.predicate in blocking and len(f.args) == 1:
+            facts.setdefault(f.args[0], set()).add(f.predicate)
+    free: list[tuple[str, set[str], set[str]]] = []  # removed predicate, must hold, must not
+    for op in domain.operators.values():
+        pre = op.preconditions
+        if pre is None or any(lit.positive and lit.predicate in added for lit in pre):
+            continue
+        for eff in op.effects or ():
+            if eff.positive or eff.predicate not in blocking or len(eff.args) != 1:
+                continue
+            (x,) = eff.args
+            must = {lit.predicate for lit in pre if lit.positive and lit.args == (x,)}
+            must_not = {lit.predicate for lit in pre if not lit.positive and lit.args == (x,)}
+            free.append((eff.predicate, must & blocking, must_not & blocking))
+    out = set()
+    for v, here in facts.items():
+        removable = {p for p, must, must_not in free if must <= here and not must_not & here}
+        if here - removable:
+            out.add(v)
+    return frozenset(out)
 
 
 def _reaches(

@@ -13,11 +13,11 @@
    fact and the goal with it (duplicates merged, a numeric value the least of its sources),
    and the domain's types are relaxed to ``object``, each kept as a type predicate that holds
    for a symbol when one of its objects has the type (without them the planner would ground
-   every action on every tuple of symbols); constants stay themselves. *Mobile* objects,
-   those whose every relation may change (an item, the agent), stay symbols of their own, so
-   that the abstract plan names the items it moves and the others can be left out below. The embedded
-   planner plans there. Restricted to a set of symbols, a level's problem keeps only the facts
-   whose symbols are all kept.
+   every action on every tuple of symbols); constants stay themselves. The *mobile* objects
+   (those whose every relation may change: an item, the agent) that the goal names, and the
+   agents, stay symbols of their own, so that the abstract plan names the items it moves. The
+   embedded planner plans there. Restricted to a set of symbols, a level's problem keeps only
+   the facts whose symbols are all kept.
 3. **Going down.** From a plan at level k the symbols kept one planned level down are those
    under the plan's action arguments, the goal's objects, the agents and what their initial
    facts name, and the *global* objects (those in no relation, such as bag slots: kept
@@ -49,6 +49,15 @@ from typing import Any, Literal
 
 from multihier.model.hierarchy import Hierarchy
 from multihier.planning.construct import build_planning_hierarchy
+from multihier.planning.pddl_abstract import (
+    abstract_domain,
+    achieved,
+    advance,
+    goal_atoms,
+    level_problem,
+    related,
+    state_problem,
+)
 from multihier.planning.pddl_graph import (
     PddlProblem,
     object_edge_types,
@@ -56,27 +65,27 @@ from multihier.planning.pddl_graph import (
     read_pddl,
 )
 from multihier.planning.planners import (
-    DEFAULT_PLANNER,
+    FastDownwardPlanner,
     GroundAction,
+    GuardedPlanner,
     PddlTask,
     Planner,
     PlannerResult,
     PlannerStatus,
     get_planner,
 )
-from multihier.planning.planners.pddl_task import SExpr, format_sexpr, ground_atom, typed_list
+from multihier.planning.planners.pddl_task import typed_list
 
 __all__ = [
     "DEFAULT_MAX_CHILDREN",
+    "DEFAULT_SOLVE_PLANNER",
     "DEFAULT_TOP_SIZE",
     "LevelRecord",
     "SolveResult",
     "Variant",
-    "abstract_domain",
-    "level_problem",
     "pddl_hierarchy",
+    "resolve_planner",
     "solve_pddl",
-    "type_predicate",
 ]
 
 Variant = Literal["region", "levels"]
@@ -86,6 +95,14 @@ DEFAULT_MAX_CHILDREN = 4
 
 DEFAULT_TOP_SIZE = 4
 """The top level of the automatic hierarchy has at most this many symbols."""
+
+DEFAULT_SOLVE_PLANNER = "fast-downward:lama-first"
+"""The embedded planner of ``solve``: the project's default search stalls on the ten-item
+Taskography problems (no plan in 120 s where ``lama-first`` takes 33 s, flat)."""
+
+SEGMENT_TRIES = 3
+"""How many kept sets a segment of a serialized refinement tries before HPWA gives up the
+serialization and refines the whole abstract plan at once."""
 
 WIDEN_RINGS = 2
 """How many rings of adjacent symbols a failing region is widened by."""
@@ -200,110 +217,11 @@ def pddl_hierarchy(
     )
 
 
-def abstract_domain(problem: PddlProblem) -> str:
-    """Return the domain as PDDL text for abstract problems: types relaxed to ``object``.
-
-    A typed parameter keeps its type as a precondition on a type predicate
-    (:func:`type_predicate`), which holds for a symbol when one of its objects has that type:
-    so the planner still grounds an action only on symbols that can play its parameters.
-    """
-    parts: list[SExpr] = ["define", ["domain", problem.domain_name]]
-    kinds = sorted({k for o in problem.objects.values() for k in problem.ancestors(o)})
-    for key, value in problem.domain_sections.items():
-        if key in ("name", ":types", ":action"):
-            continue
-        entries = [_untyped(v) for v in value]
-        if key == ":predicates":
-            entries += [[type_predicate(k), "?x"] for k in kinds]
-        parts.append([key, *entries])
-    if ":predicates" not in problem.domain_sections:
-        parts.append([":predicates", *([type_predicate(k), "?x"] for k in kinds)])
-    for form in problem.domain_sections[":action"]:
-        assert isinstance(form, list)
-        action = list(form)
-        fields = {action[i]: i for i in range(2, len(action) - 1, 2) if isinstance(action[i], str)}
-        params = action[fields[":parameters"] + 1] if ":parameters" in fields else []
-        typed = typed_list(params if isinstance(params, list) else [])
-        checks: list[SExpr] = [[type_predicate(t), v] for v, t in typed if t in kinds]
-        if checks:
-            if ":precondition" in fields:
-                index = fields[":precondition"] + 1
-                action[index] = ["and", *checks, action[index]]
-            else:
-                action[2:2] = [":precondition", ["and", *checks]]
-        parts.append(_untyped(action))
-    return format_sexpr(parts)
-
-
-def type_predicate(kind: str) -> str:
-    """Return the name of the predicate that stands for the PDDL type ``kind`` when abstract."""
-    return f"hpwa-type-{kind}"
-
-
-def level_problem(
-    problem: PddlProblem,
-    kappa: Mapping[str, str] | None,
-    keep: Iterable[str] | None,
-    *,
-    name: str | None = None,
-) -> str:
-    """Return the problem as PDDL text at a level.
-
-    ``kappa`` maps each object to its symbol (None: the ground, objects keep their types;
-    otherwise the symbols are untyped objects); ``keep`` the symbols (or, at the ground, the
-    objects) kept, None for all. Facts naming a symbol not kept are dropped; the goal is mapped
-    and kept whole.
-    """
-
-    def up(x: str) -> str:
-        return kappa.get(x, x) if kappa is not None else x
-
-    kept = None if keep is None else set(keep)
-    lines = [f"(define (problem {name or problem.name}) (:domain {problem.domain_name})"]
-    if kappa is None:
-        objs = [o for o in problem.objects if kept is None or o in kept]
-        body = " ".join(f"{o} - {problem.objects[o]}" for o in objs)
-    else:
-        symbols = sorted({kappa[o] for o in problem.objects if o in kappa})
-        body = " ".join(s for s in symbols if kept is None or s in kept)
-    lines.append(f"(:objects {body})")
-    facts: dict[str, None] = {}
-    values: dict[str, tuple[float, str]] = {}
-    if kappa is not None:
-        for obj, kind in problem.objects.items():
-            symbol = kappa.get(obj)
-            if symbol is not None and (kept is None or symbol in kept):
-                for t in problem.ancestors(kind):
-                    facts[f"({type_predicate(t)} {symbol})"] = None
-    for entry in problem.init:
-        mapped = [up(o) for o in entry.objects]
-        if kept is not None and any(m not in kept and m not in problem.constants for m in mapped):
-            continue
-        expr = _mapped(entry.expr, up)
-        if entry.numeric:
-            assert isinstance(expr, list)
-            term, value = format_sexpr(expr[1]), expr[2]
-            number = float(value) if isinstance(value, str) else 0.0
-            if term not in values or number < values[term][0]:
-                values[term] = (number, format_sexpr(expr))
-        else:
-            facts[format_sexpr(expr)] = None
-    lines.append("(:init " + " ".join([*facts, *(t for _, t in values.values())]) + ")")
-    goal = _mapped(problem.goal, up)
-    if kappa is not None:
-        goal = _untyped(goal)
-    lines.append(f"(:goal {format_sexpr(goal)})")
-    for key, value in problem.problem_sections.items():
-        if key not in ("name", ":domain", ":objects", ":init", ":goal", ":action"):
-            lines.append(format_sexpr([key, *value]))
-    return "\n".join(lines) + ")\n"
-
-
 def solve_pddl(
     domain_text: str,
     problem_text: str,
     *,
-    planner: str | Planner = DEFAULT_PLANNER,
+    planner: str | Planner = DEFAULT_SOLVE_PLANNER,
     flat: bool = False,
     timeout: float = 300.0,
     variant: Variant = "region",
@@ -326,7 +244,7 @@ def solve_pddl(
     problem = read_pddl(
         domain_text, problem_text, domain_source=domain_source, problem_source=problem_source
     )
-    chosen = get_planner(planner) if isinstance(planner, str) else planner
+    chosen = resolve_planner(planner) if isinstance(planner, str) else planner
     run = _Run(problem, chosen, start, timeout)
     run.serialize = serialize
     if flat:
@@ -338,6 +256,19 @@ def solve_pddl(
     else:
         order = [min(max(region_level, 1), top), 0] if top else [0]
     return run.hierarchical(hierarchy, order)
+
+
+def resolve_planner(name: str) -> Planner:
+    """Return the planner registered as ``name``, or for ``fast-downward:<search>`` Fast
+    Downward with that search (an alias such as ``lama-first`` or a search expression).
+
+    Raises what :func:`get_planner` raises for an unknown or missing planner.
+    """
+    base, _, search = name.partition(":")
+    if base == "fast-downward" and search:
+        get_planner(base)  # fails here, naming the package, when Fast Downward is missing
+        return GuardedPlanner(name, FastDownwardPlanner(search, name=name))
+    return get_planner(name)
 
 
 # -- the run ---------------------------------------------------------------------------------
@@ -354,7 +285,8 @@ class _Run:
         self.serialize = True
         self.parameter_types: dict[str, tuple[str, ...]] = {}
         for form in problem.domain_sections[":action"]:
-            assert isinstance(form, list) and isinstance(form[1], str)
+            assert isinstance(form, list)
+            assert isinstance(form[1], str)
             fields = {form[i]: form[i + 1] for i in range(2, len(form) - 1, 2)}
             params = fields.get(":parameters", [])
             typed = typed_list(params if isinstance(params, list) else [])
@@ -393,7 +325,9 @@ class _Run:
             if above is None:
                 regions: list[tuple[frozenset[str] | None, str]] = [(None, "")]
             else:
-                regions = self.regions(h, k, above, mentioned, always, roles)
+                regions = self.regions(
+                    h, k, above=above, mentioned=mentioned, always=always, roles=roles
+                )
             outcome = self.plan_level(h, k, regions)
             records.append(outcome.record)
             result = outcome.result
@@ -420,6 +354,7 @@ class _Run:
         self,
         h: Hierarchy,
         k: int,
+        *,
         above: int,
         mentioned: frozenset[str],
         always: frozenset[str],
@@ -481,12 +416,12 @@ class _Run:
         plan is the concatenation), unsolved when a segment failed every region.
         """
         p = self.problem
-        goals = _goal_atoms(p.goal)
+        goals = goal_atoms(p.goal)
         if goals is None or len(goals) < 2:
             return None
         isolated = _isolated(h)
         kappa = self.kappas[above]
-        reached = _achieved(PddlTask(self.abstract_domain, abstract_text), plan, goals, kappa)
+        reached = achieved(PddlTask(self.abstract_domain, abstract_text), plan, goals, kappa)
         order = sorted(range(len(goals)), key=lambda g: (reached[g], g))
         state = set(self.task.facts)
         actions: list[GroundAction] = []
@@ -505,20 +440,29 @@ class _Run:
             previous = step
             objects = {o for atom in done for o in atom[1:] if o in p.objects}
             now = {o for g in batch for o in goals[g][1:] if o in p.objects}
-            agents = _related(state, p.agents) & p.objects.keys()
+            agents = related(state, p.agents) & p.objects.keys()
             fixed = frozenset(objects | agents | isolated)
             mentioned = frozenset(a for act in segment for a in act.args) | frozenset(
                 kappa.get(o, o) for o in now | agents | isolated
             )
-            regions = self.regions(h, 0, above, mentioned, fixed, self.roles(segment))
+            regions = self.regions(
+                h, 0, above=above, mentioned=mentioned, always=fixed, roles=self.roles(segment)
+            )
+            regions = [r for r in regions if r[0] is not None][:SEGMENT_TRIES]
             current = frozenset(state)
             goal_now = tuple(done)
 
-            def text_of(kept: frozenset[str] | None) -> str:
+            def text_of(
+                kept: frozenset[str] | None,
+                current: frozenset[tuple[str, ...]] = current,
+                goal_now: tuple[tuple[str, ...], ...] = goal_now,
+            ) -> str:
                 return state_problem(p, current, goal_now, kept)
 
-            def check(found: tuple[GroundAction, ...]) -> str | None:
-                return _advance(self.task, set(current), found)[1]
+            def check(
+                found: tuple[GroundAction, ...], current: frozenset[tuple[str, ...]] = current
+            ) -> str | None:
+                return advance(self.task, set(current), found)[1]
 
             outcome = self.plan_level(h, 0, regions, text_of, check)
             seconds += outcome.record.planner_seconds
@@ -528,15 +472,32 @@ class _Run:
             used += [b for b in outcome.record.backtracking if b not in used]
             result = outcome.result
             if result is None or not result.solved:
-                return self._serial(kept_all, largest, seconds, result, actions, used, attempts)
+                return self._serial(
+                    kept_all,
+                    objects=largest,
+                    seconds=seconds,
+                    result=result,
+                    actions=actions,
+                    used=used,
+                    attempts=attempts,
+                )
             actions += result.actions
-            state = _advance(self.task, state, result.actions)[0]
+            state = advance(self.task, state, result.actions)[0]
         solved = PlannerResult(PlannerStatus.SOLVED, tuple(actions), None, seconds, "")
-        return self._serial(kept_all, largest, seconds, solved, actions, used, attempts)
+        return self._serial(
+            kept_all,
+            objects=largest,
+            seconds=seconds,
+            result=solved,
+            actions=actions,
+            used=used,
+            attempts=attempts,
+        )
 
     def _serial(
         self,
         kept: set[str],
+        *,
         objects: int,
         seconds: float,
         result: PlannerResult | None,
@@ -717,97 +678,6 @@ def _mobile(h: Hierarchy) -> frozenset[str]:
     return frozenset(found)
 
 
-def state_problem(
-    problem: PddlProblem,
-    state: Iterable[tuple[str, ...]],
-    goal: Sequence[tuple[str, ...]],
-    keep: Iterable[str] | None,
-) -> str:
-    """Return the ground problem from ``state`` (atoms) to the conjunction ``goal``, over the
-    objects ``keep`` (None: all); facts naming other objects are dropped, numeric values kept
-    from the initial state."""
-    kept = None if keep is None else set(keep)
-
-    def fits(objs: Iterable[str]) -> bool:
-        return kept is None or all(o in kept or o not in problem.objects for o in objs)
-
-    objs = [o for o in problem.objects if kept is None or o in kept]
-    facts = ["(" + " ".join(atom) + ")" for atom in sorted(state) if fits(atom[1:])]
-    facts += [format_sexpr(e.expr) for e in problem.init if e.numeric and fits(e.objects)]
-    goals = " ".join("(" + " ".join(atom) + ")" for atom in goal)
-    lines = [
-        f"(define (problem {problem.name}-part) (:domain {problem.domain_name})",
-        "(:objects " + " ".join(f"{o} - {problem.objects[o]}" for o in objs) + ")",
-        "(:init " + " ".join(facts) + ")",
-        f"(:goal (and {goals}))",
-    ]
-    for key, value in problem.problem_sections.items():
-        if key not in ("name", ":domain", ":objects", ":init", ":goal", ":action"):
-            lines.append(format_sexpr([key, *value]))
-    return "\n".join(lines) + ")\n"
-
-
-def _goal_atoms(goal: SExpr) -> list[tuple[str, ...]] | None:
-    """The atoms of a goal that is a conjunction of positive ground atoms, else None."""
-    parts = goal[1:] if isinstance(goal, list) and goal and goal[0] == "and" else [goal]
-    atoms: list[tuple[str, ...]] = []
-    for part in parts:
-        if not isinstance(part, list) or not part or part[0] in ("not", "or", "=", "forall"):
-            return None
-        if not all(isinstance(t, str) and not t.startswith("?") for t in part):
-            return None
-        atoms.append(tuple(t for t in part if isinstance(t, str)))
-    return atoms
-
-
-def _advance(
-    task: PddlTask, state: set[tuple[str, ...]], actions: Iterable[GroundAction]
-) -> tuple[set[tuple[str, ...]], str | None]:
-    """Apply ``actions`` to ``state`` (in place); returns the state and the first failure."""
-    for number, action in enumerate(actions, start=1):
-        schema = task.actions.get(action.name)
-        if schema is None or len(schema.parameters) != len(action.args):
-            return state, f"step {number} {action}: unknown action or wrong arity"
-        binding = dict(zip(schema.parameters, action.args, strict=True))
-        for positive, atom in schema.precondition:
-            fact = ground_atom(atom, binding)
-            holds = fact[1] == fact[2] if fact[0] == "=" and len(fact) == 3 else fact in state
-            if holds != positive:
-                return state, f"step {number} {action}: a precondition fails"
-        effects = [(positive, ground_atom(atom, binding)) for positive, atom in schema.effect]
-        state.difference_update(f for positive, f in effects if not positive)
-        state.update(f for positive, f in effects if positive)
-    return state, None
-
-
-def _achieved(
-    task: PddlTask,
-    plan: Sequence[GroundAction],
-    goals: Sequence[tuple[str, ...]],
-    kappa: Mapping[str, str],
-) -> list[int]:
-    """For each ground goal atom, the number of abstract steps after which its image first
-    holds (the plan's length when it never does)."""
-    images = [(g[0], *(kappa.get(o, o) for o in g[1:])) for g in goals]
-    state = set(task.facts)
-    found = [0 if image in state else -1 for image in images]
-    for number, action in enumerate(plan, start=1):
-        _advance(task, state, [action])
-        for g, image in enumerate(images):
-            if found[g] < 0 and image in state:
-                found[g] = number
-    return [f if f >= 0 else len(plan) for f in found]
-
-
-def _related(state: Iterable[tuple[str, ...]], agents: frozenset[str]) -> set[str]:
-    """The agents and every object a fact of ``state`` relates an agent to."""
-    found = set(agents)
-    for atom in state:
-        if agents.intersection(atom[1:]):
-            found.update(atom[1:])
-    return found
-
-
 def _isolated(h: Hierarchy) -> frozenset[str]:
     """The ground vertices in no relation: global objects, kept at every level."""
     return frozenset(v.id for v in h.ground if v.annotations.get("isolated"))
@@ -819,31 +689,3 @@ def _objects_under(
     if kappa is None:
         return [o for o in problem.objects if o in kept]
     return [o for o in problem.objects if kappa.get(o) in kept]
-
-
-def _mapped(expr: SExpr, up: Any) -> SExpr:
-    """``expr`` with every argument (not the head of a list) mapped by ``up``."""
-    if isinstance(expr, str):
-        return str(up(expr))
-    if not expr:
-        return expr
-    head = expr[0]
-    rest = [_mapped(e, up) for e in expr[1:]]
-    return [head if isinstance(head, str) else _mapped(head, up), *rest]
-
-
-def _untyped(expr: SExpr) -> SExpr:
-    """``expr`` with every ``- type`` of a typed list dropped (a leading ``-`` is arithmetic)."""
-    if isinstance(expr, str):
-        return expr
-    out: list[SExpr] = []
-    skip = False
-    for index, part in enumerate(expr):
-        if skip:
-            skip = False
-            continue
-        if part == "-" and index > 0:
-            skip = True
-            continue
-        out.append(_untyped(part))
-    return out

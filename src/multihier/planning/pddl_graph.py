@@ -25,8 +25,8 @@
 Both texts are read with the s-expression reader of :mod:`.planners.pddl_task`: enough for
 types, predicates, effects, objects, facts and goals, and five times faster than the ``pddl``
 package on the Taskography problems (0.07 s against 0.35 s, most of it building its grammar).
-A malformed text raises a one-line error naming the file. PDDL is case-insensitive: names are kept lower-case,
-and :attr:`PddlProblem.names` gives back each name as the text spells it.
+A malformed text raises a one-line error naming the file. PDDL is case-insensitive: names are
+kept lower-case, and :attr:`PddlProblem.names` gives back each name as the text spells it.
 
 >>> p = read_pddl(TINY_DOMAIN, TINY_PROBLEM)
 >>> sorted(p.static), sorted(p.navigation)
@@ -100,7 +100,8 @@ class PddlProblem:
     ``init`` holds the initial state's entries in order, ``goal`` the goal formula as read;
     ``static`` the predicates no action changes, ``navigation`` the static predicates read as
     navigation (see the module notes), ``agents`` the objects of the types every action takes
-    as a parameter (the robot); ``types`` each type's parent; ``names`` maps a lower-case name to the text's spelling.
+    as a parameter (the robot); ``types`` each type's parent; ``names`` maps a lower-case name
+    to the text's spelling.
     """
 
     domain_text: str
@@ -349,8 +350,8 @@ def _init_entry(
     if expr[0] == "=" and len(expr) == 3 and isinstance(expr[1], list):
         term = expr[1]
         objs = tuple(a for a in term[1:] if isinstance(a, str))
-        head = term[0] if term and isinstance(term[0], str) else "?"
-        return InitEntry(expr, objs, head, numeric=True)
+        first = term[0] if term else "?"
+        return InitEntry(expr, objs, first if isinstance(first, str) else "?", numeric=True)
     if expr[0] == "not" and len(expr) == 2:  # closed world: a negative fact says nothing
         return _init_entry(expr[1], predicates, known, where)
     head = expr[0]
@@ -409,7 +410,7 @@ def _agents(
             kind = up
         return seen
 
-    common: set[str] | None = None
+    common: frozenset[str] | None = None
     for kinds in parameter_types:
         common = kinds - {"object"} if common is None else common & kinds
     if not common:

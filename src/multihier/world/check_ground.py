@@ -1,10 +1,10 @@
 """Checking the ground level of a world file: its vertices and edges.
 
 Each vertex and edge becomes a model object, or its problems are reported and it is left out.
-Large worlds write most vertices and edges in a few plain ways (one flow mapping per line, no
-annotations); those are taken by a fast path (:meth:`GroundChecker._plain_vertex`,
-:meth:`GroundChecker._plain_edge`) that only accepts, and everything else gets the full check
-that reports every detail.
+Large worlds write most vertices and edges in a few plain ways (one flow mapping per line,
+annotations of scalars at most); those are taken by a fast path
+(:meth:`GroundChecker._plain_vertex`, :meth:`GroundChecker._plain_edge`) that only accepts,
+and everything else gets the full check that reports every detail.
 """
 
 from __future__ import annotations
@@ -29,14 +29,26 @@ from multihier.world.yaml_lines import LineDict, LineList
 VERTEX_KEYS = frozenset(("id", "type", "label", "at", "annotations"))
 EDGE_KEYS = frozenset(("id", "from", "to", "between", "type", "weight", "label", "annotations"))
 _NO_ANNOTATIONS: Mapping[str, Any] = MappingProxyType({})
-_PLAIN_VERTEX_KEYS = VERTEX_KEYS - {"annotations"}
-_PLAIN_EDGE_KEYS = EDGE_KEYS - {"annotations"}
+_SCALARS = (str, int, float, bool, type(None))
+
+
+def _flat_annotations(value: Any) -> Mapping[str, Any] | None:
+    """Annotations of the plain kind (absent, or string keys to scalars), else None."""
+    if value is None:
+        return _NO_ANNOTATIONS
+    if type(value) is not LineDict or value.duplicates:
+        return None
+    for k, v in value.items():
+        if type(k) is not str or type(v) not in _SCALARS:
+            return None
+    return dict(value)
 
 
 class GroundChecker(Checker):
     """Checks of ``vertices`` and ``edges``; sound ones go into ``spec``."""
 
     def vertices(self, value: Any, line: int) -> None:
+        """Check the ``vertices`` list; sound vertices go into the spec."""
         items = self.seq(value, line, "vertices", "vertices")
         if items is None:
             self.spec.ground_ok = False
@@ -48,6 +60,7 @@ class GroundChecker(Checker):
             self.spec.ground_ok = False
 
     def vertex(self, item: Any, line: int, index: int) -> None:
+        """Check one vertex entry (item ``index``, on ``line``) and keep it when sound."""
         if self._plain_vertex(item):
             return
         element = f"vertices[{index}]"
@@ -75,12 +88,15 @@ class GroundChecker(Checker):
         self.spec.vertices.append(Vertex(vid, vtype, label, annotations, position))
 
     def _plain_vertex(self, m: Any) -> bool:
-        """Take a vertex written in the commonest way, without annotations; True if taken.
+        """Take a vertex written in the commonest way (flat annotations at most); True if taken.
 
         A fast path for large worlds: anything unusual is left to :meth:`vertex`, which checks
         (and reports) every detail.
         """
-        if type(m) is not LineDict or m.duplicates or not _PLAIN_VERTEX_KEYS.issuperset(m):
+        if type(m) is not LineDict or m.duplicates or not VERTEX_KEYS.issuperset(m):
+            return False
+        annotations = _flat_annotations(m.get("annotations"))
+        if annotations is None:
             return False
         vid = m.get("id")
         vtype = m.get("type", DEFAULT_VERTEX_TYPE)
@@ -102,7 +118,7 @@ class GroundChecker(Checker):
             position = tuple(map(float, at))
         self.vertex_ids[vid] = m.line
         self.positions[vid] = position
-        self.spec.vertices.append(Vertex(vid, vtype, label, _NO_ANNOTATIONS, position))
+        self.spec.vertices.append(Vertex(vid, vtype, label, annotations, position))
         return True
 
     def position(self, m: LineDict, element: str) -> tuple[float, ...] | None:
@@ -124,6 +140,7 @@ class GroundChecker(Checker):
         return tuple(float(c) for c in value)
 
     def edges(self, value: Any, line: int) -> None:
+        """Check the ``edges`` list; sound edges go into the spec."""
         items = self.seq(value, line, "edges", "edges")
         if items is None:
             self.spec.ground_ok = False
@@ -136,6 +153,7 @@ class GroundChecker(Checker):
             self.spec.ground_ok = False
 
     def edge(self, item: Any, line: int, index: int, seen: dict[str, int]) -> None:
+        """Check one edge entry; ``seen`` maps the edge ids so far to their lines."""
         if self._plain_edge(item, seen):
             return
         element = f"edges[{index}]"
@@ -177,11 +195,14 @@ class GroundChecker(Checker):
             self.spec.edges.append(Edge(edge_id, a, b, etype, weight, label, annotations))
 
     def _plain_edge(self, m: Any, seen: dict[str, int]) -> bool:
-        """Take an edge written in the commonest way, without annotations; True if taken.
+        """Take an edge written in the commonest way (flat annotations at most); True if taken.
 
         The fast path of :meth:`edge`, as :meth:`_plain_vertex` is of :meth:`vertex`.
         """
-        if type(m) is not LineDict or m.duplicates or not _PLAIN_EDGE_KEYS.issuperset(m):
+        if type(m) is not LineDict or m.duplicates or not EDGE_KEYS.issuperset(m):
+            return False
+        annotations = _flat_annotations(m.get("annotations"))
+        if annotations is None:
             return False
         pair = m.get("between")
         if pair is not None:
@@ -215,14 +236,14 @@ class GroundChecker(Checker):
             if forward in seen:
                 return False
             seen[forward] = m.line
-            self.spec.edges.append(Edge(forward, ini, ter, etype, weight, label))
+            self.spec.edges.append(Edge(forward, ini, ter, etype, weight, label, annotations))
             return True
         back = reverse_edge_id(eid) if eid else default_edge_id(etype, ter, ini)
         if forward in seen or back in seen:
             return False
         seen[forward] = seen[back] = m.line
-        self.spec.edges.append(Edge(forward, ini, ter, etype, weight, label))
-        self.spec.edges.append(Edge(back, ter, ini, etype, weight, label))
+        self.spec.edges.append(Edge(forward, ini, ter, etype, weight, label, annotations))
+        self.spec.edges.append(Edge(back, ter, ini, etype, weight, label, annotations))
         return True
 
     def _ends(self, m: LineDict) -> tuple[str, str] | None:

@@ -26,6 +26,7 @@ class HierarchyChecker(Checker):
     """Checks of ``hierarchies``; their specs go into ``spec``."""
 
     def hierarchies(self, value: Any, line: int) -> None:
+        """Check the ``hierarchies`` list; their specs go into the spec."""
         items = self.seq(value, line, "hierarchies", "hierarchies")
         if items is None:
             return
@@ -46,6 +47,7 @@ class HierarchyChecker(Checker):
             self.spec.hierarchies.append(h)
 
     def hierarchy(self, item: Any, line: int, index: int) -> HierarchySpec | None:
+        """The spec of one hierarchy entry, None when it is no mapping at all."""
         element = f"hierarchies[{index}]"
         m = self.mapping(item, line, element, "a hierarchy")
         if m is None:
@@ -85,6 +87,7 @@ class HierarchyChecker(Checker):
         return spec
 
     def ground_labels(self, m: LineDict, element: str) -> dict[str, str]:
+        """The sound entries of a hierarchy's ``ground_labels``."""
         value = m.get("ground_labels")
         if value is None:
             return {}
@@ -110,6 +113,7 @@ class HierarchyChecker(Checker):
         return out
 
     def levels(self, h: HierarchySpec, value: Any, line: int, element: str) -> None:
+        """Check the ``levels`` of ``h``, level 1 first; their specs go into ``h``."""
         items = self.seq(value, line, element, "levels")
         if items is None:
             h.ok = False
@@ -231,6 +235,7 @@ class HierarchyChecker(Checker):
         return level, defined
 
     def group(self, item: Any, line: int, fallback: str, level_element: str) -> GroupSpec | None:
+        """The spec of one group (``ok`` False when its id is wrong), None if no mapping."""
         m = self.mapping(item, line, fallback, "a group")
         if m is None:
             return None

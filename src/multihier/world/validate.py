@@ -45,6 +45,7 @@ class _Validator(GroundChecker, HierarchyChecker):
     """The whole document: its top-level keys, domain, initial state, ground and hierarchies."""
 
     def world(self, doc: Any) -> WorldSpec:
+        """The spec of the whole document ``doc``."""
         spec = self.spec
         if not isinstance(doc, LineDict):
             line = doc.line if isinstance(doc, LineList) else 1
@@ -76,6 +77,7 @@ class _Validator(GroundChecker, HierarchyChecker):
         return spec
 
     def domain(self, value: Any, line: int) -> str | DomainRef:
+        """The domain: a built-in name, or the files of a world's own domain."""
         if isinstance(value, str) and value:
             return value
         if not isinstance(value, LineDict):
@@ -100,6 +102,7 @@ class _Validator(GroundChecker, HierarchyChecker):
         return path
 
     def initial(self, value: Any, line: int) -> None:
+        """Check ``initial``: the robot's vertex and the extra facts."""
         m = self.mapping(value, line, "initial", "initial")
         if m is None:
             return
