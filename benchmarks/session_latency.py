@@ -27,7 +27,8 @@ from typing import Any
 
 from multihier.interaction.commands import parse_command
 from multihier.interaction.conversations import PAPER, Conversation
-from multihier.interaction.session import DEFAULT_PLANNER, Session
+from multihier.interaction.planner import DEFAULT_PLANNER
+from multihier.interaction.session import Session
 from multihier.planning.construct import build_planning_hierarchy, with_planning_hierarchy
 from multihier.world import World, load_example
 from multihier.world.generate import generate_building, sample_tasks

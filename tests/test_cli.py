@@ -11,7 +11,7 @@ from typer.testing import CliRunner, Result
 
 import multihier.cli.common
 from multihier.cli import app
-from multihier.cli.demo import resolve_symbol, symbol_name, translated
+from multihier.cli.translations import resolve_symbol, symbol_name, translated
 from multihier.errors import HierarchyError, UnknownSymbolError
 from multihier.world import example_path, load_example
 
@@ -32,7 +32,7 @@ def error_lines(result: Result) -> list[str]:
 def test_help_lists_every_command() -> None:
     result = invoke("--help")
     assert result.exit_code == 0
-    for command in ("examples", "check", "demo"):
+    for command in ("examples", "check", "translations", "plan", "pddl", "session", "demo"):
         assert re.search(rf"\b{command}\b", result.stdout)
 
 
@@ -258,8 +258,8 @@ def test_resolve_symbol_suggests_close_labels() -> None:
     assert "Room 9" in info.value.suggestions
 
 
-def test_demo_shows_both_worlds_and_the_translations() -> None:
-    result = invoke("demo")
+def test_translations_show_both_worlds_and_fig7() -> None:
+    result = invoke("translations")
     assert result.exit_code == 0, result.output
     out = result.stdout
     assert out.count("CVAGraph*: ok") == 2

@@ -8,15 +8,8 @@ from collections.abc import Sequence
 
 import pytest
 
-from multihier.interaction.report import (
-    Report,
-    Reporter,
-    SchemaView,
-    Step,
-    plan_json,
-    render,
-    slot_candidates,
-)
+from multihier.interaction.report import Report, SchemaView, Step, plan_json, render
+from multihier.interaction.reporter import Reporter, slot_candidates
 from multihier.planning.domain import Domain, resolve_domain
 from multihier.planning.plan import Action, Plan
 from multihier.planning.state import Fact, psi_o
@@ -254,13 +247,15 @@ def test_reports_round_trip_through_json(wheelchair: World, user: Reporter) -> N
     assert render(again) == render(report)
     plan = plan_json(report)
     assert plan["level"] == 0
-    ask = next(a for a in plan["actions"] if a["name"] == "ask")
+    ask = next(a for a in plan["plan"] if a["action"] == "ask")
     assert ask == {
-        "name": "ask",
+        "action": "ask",
         "args": ["mary", "key1", "r12"],
         "labels": ["Mary", "key1", "office 12"],
         "performer": "person",
+        "pddl": "(ask mary key1 r12)",
     }
+    assert plan["status"] == "solved"
 
 
 def test_an_empty_plan_says_there_is_nothing_to_do(office: World, employee: Reporter) -> None:

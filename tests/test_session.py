@@ -12,7 +12,8 @@ from typer.testing import CliRunner
 
 from multihier.errors import MultihierError, UnknownSymbolError
 from multihier.interaction.goal import GoalError, distances, goal_candidates
-from multihier.interaction.session import MemoPlanner, Session, SessionError
+from multihier.interaction.planner import MemoPlanner
+from multihier.interaction.session import Session, SessionError
 from multihier.interaction.state import SessionState
 from multihier.model import AnnotatedGraph, Edge, Hierarchy, MultiAHGraph, Vertex
 from multihier.model.abstraction import Abstraction
@@ -382,7 +383,7 @@ def test_session_json_has_one_entry_per_command(tmp_path: Path) -> None:
     assert level1["schemas"][0]["name"] == "go"
     assert "Hall" in level1["schemas"][0]["args"][0]
     assert first["plan"]["level"] == 3
-    assert first["plan"]["actions"][0]["args"] == ["c1", "c2"]
+    assert first["plan"]["plan"][0]["args"] == ["c1", "c2"]
     assert entries[1]["report"] is None
     assert entries[1]["plan"] is None
 

@@ -356,3 +356,10 @@ def test_cli_unknown_planner_is_one_line(tmp_path: Path) -> None:
     assert code == 2
     assert "fast-downward" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_cli_out_of_time_exits_1_with_the_status(tmp_path: Path) -> None:
+    code, out, err = _invoke(*_write(tmp_path), "--timeout", "0")
+    assert code == 1
+    assert out == ""
+    assert err.strip().splitlines() == ["timeout: out of time"]

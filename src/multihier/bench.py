@@ -16,7 +16,10 @@ and the counters start at zero):
   embedded planner (the sum over every level and attempt); ``translation_seconds`` the rest;
 - ``python_peak_bytes``: the peak of the Python heap of the run (``tracemalloc``; None when
   memory is not traced, which spares its overhead) and ``planner_peak_bytes``: the largest
-  resident set of a planner process (``getrusage(RUSAGE_CHILDREN).ru_maxrss``);
+  resident set of the planner processes (the run's descendants, summed over those alive),
+  sampled every :data:`SAMPLE_SECONDS` with psutil. ``getrusage(RUSAGE_CHILDREN).ru_maxrss``
+  cannot be used: a child started by fork (or vfork) and exec keeps the high-water mark of
+  its parent, so it reports the size of the run's own process;
 - ``cost`` (the navigation weight of the plan), ``steps``, ``success`` (solved and validated
   on the ground problem), and what HPWA had to do (levels, backtracking, fell back flat).
 
@@ -39,9 +42,9 @@ import math
 import multiprocessing
 import os
 import platform
-import resource
 import statistics
 import sys
+import threading
 import time
 import tracemalloc
 from collections.abc import Callable, Sequence
@@ -50,6 +53,8 @@ from datetime import UTC, datetime
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
+
+import psutil  # type: ignore[import-untyped]  # no stubs installed
 
 from multihier.errors import MultihierError
 from multihier.planning.construct import (
@@ -64,6 +69,8 @@ from multihier.world.generate import generate_building, sample_tasks
 from multihier.world.world import World
 
 DEFAULT_SIZES: tuple[int, ...] = (1000, 3000, 10000, 30000, 100000)
+SAMPLE_SECONDS = 0.05
+"""How often the planner processes' memory is sampled."""
 GRACE_SECONDS = 60.0
 """How long past its timeout a run's process may take before it is killed."""
 
@@ -395,19 +402,53 @@ def _worker(
     try:
         if memory:
             tracemalloc.start()
-        start = time.perf_counter()
-        if mode == "hpwa":
-            result = hpwa(world, goal, planner=planner, timeout=timeout)
-        else:
-            result = flat_plan(world, goal, planner=planner, timeout=timeout)
-        seconds = time.perf_counter() - start
+        with _ChildMemory() as children:
+            start = time.perf_counter()
+            if mode == "hpwa":
+                result = hpwa(world, goal, planner=planner, timeout=timeout)
+            else:
+                result = flat_plan(world, goal, planner=planner, timeout=timeout)
+            seconds = time.perf_counter() - start
         peak = tracemalloc.get_traced_memory()[1] if memory else None
-        rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024
+        rss = children.peak
         send.send(_row(result, seconds, peak, rss))
     except BaseException as exc:  # reported to the parent, which carries on
         send.send({"error": f"{type(exc).__name__}: {exc}"})
     finally:
         send.close()
+
+
+class _ChildMemory:
+    """Samples, in a thread, the summed resident set of this process's live descendants; a
+    child not yet past its exec (same command line as this process) is not counted."""
+
+    def __init__(self, interval: float = SAMPLE_SECONDS) -> None:
+        self.interval = interval
+        self.peak = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, daemon=True)
+        self._me = psutil.Process()
+        self._cmdline = self._me.cmdline()
+
+    def __enter__(self) -> _ChildMemory:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    def _loop(self) -> None:
+        while not self._stop.wait(self.interval):
+            total = 0
+            for child in self._me.children(recursive=True):
+                try:
+                    if child.cmdline() == self._cmdline:
+                        continue
+                    total += child.memory_info().rss
+                except psutil.Error:
+                    continue
+            self.peak = max(self.peak, total)
 
 
 def _row(result: HPWAResult, seconds: float, peak: int | None, rss: int) -> dict[str, Any]:

@@ -1,4 +1,5 @@
-"""The command line: ``multihier examples | check | pddl | generate | build-hierarchy | demo``.
+"""The command line: ``multihier`` with examples, check, translations, pddl, plan, generate,
+build-hierarchy, talk, session and demo.
 
 The console script ``multihier`` runs :data:`app`. Every command runs inside
 :func:`multihier.cli.common.guarded`, so an error is one line on stderr and an exit code
@@ -14,8 +15,9 @@ import typer
 from multihier import __version__
 from multihier.cli.build import build_hierarchy, generate
 from multihier.cli.common import guarded
-from multihier.cli.demo import demo
-from multihier.cli.planning import pddl
+from multihier.cli.planning import pddl, plan
+from multihier.cli.talk import register as register_talk
+from multihier.cli.translations import translations
 from multihier.cli.world import check, examples
 
 app = typer.Typer(
@@ -26,8 +28,9 @@ app = typer.Typer(
     pretty_exceptions_show_locals=False,
 )
 
-for command in (examples, check, pddl, generate, build_hierarchy, demo):
+for command in (examples, check, translations, pddl, plan, generate, build_hierarchy):
     app.command()(guarded(command))
+register_talk(app)
 
 
 def _print_version(value: bool) -> None:

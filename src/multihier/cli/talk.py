@@ -7,7 +7,7 @@
   FILE, one a line (blank lines and lines starting with ``#`` skipped), and the answers; with
   ``--json``, a list with one entry per command: ``command``, ``ok``, ``message``, ``report``
   (the schemas and readings per level of the person's hierarchy, in their labels) and
-  ``plan`` (the current plan: level, actions with symbols, labels, performer, cost). Exits 2
+  ``plan`` (the current plan as ``multihier plan --json`` writes one, with its level). Exits 2
   when a command could not be done (after running them all).
 - ``multihier demo``: the paper's two conversations, end to end, as the person reads them.
 
@@ -37,8 +37,9 @@ from multihier.cli.common import (
 )
 from multihier.interaction.commands import SYNONYMS, Vocabulary
 from multihier.interaction.conversations import PAPER
+from multihier.interaction.planner import DEFAULT_PLANNER
 from multihier.interaction.report import plan_json
-from multihier.interaction.session import DEFAULT_PLANNER, Session
+from multihier.interaction.session import Session
 from multihier.interaction.state import Reply
 from multihier.world import load_example
 

@@ -4,8 +4,11 @@
   answers a :class:`Reply`; the state is plain data and the session stores as JSON.
 - ``commands``: the command words and the person's labels, read forgivingly.
 - ``goal``: the person's goal symbol refined to a ground vertex.
-- ``report``: plans told in the person's words (PlanDown, then PlanUp; readings).
+- ``report``: what a person is shown of a plan, as data and as text.
+- ``reporter``: how a plan is told in the person's words (PlanDown, PlanUp, readings).
 - ``state``: what a session remembers between commands.
+- ``faithful``: whether an abstract plan says something true about the task.
+- ``planner``: the session's embedded planner, remembered, optimal where it is cheap.
 - ``conversations``: the paper's two conversations as scripts.
 
 >>> from multihier.world import load_example
@@ -15,8 +18,10 @@ False
 """
 
 from multihier.interaction.commands import CommandError, Verb, Vocabulary, parse_command
-from multihier.interaction.report import Report, Reporter, render
-from multihier.interaction.session import DEFAULT_PLANNER, Session, SessionError
+from multihier.interaction.planner import DEFAULT_PLANNER
+from multihier.interaction.report import Report, render
+from multihier.interaction.reporter import Reporter
+from multihier.interaction.session import Session, SessionError
 from multihier.interaction.state import Option, Reply, SessionState
 
 __all__ = [

@@ -1,69 +1,24 @@
 """Reports (Sec. III-A 3 and III-B): a plan of the planner, told in the person's words.
 
-A plan of some level of the planning hierarchy is refined to the ground (PlanDown) and abstracted
-into the person's communication hierarchy (PlanUp) at each of its levels:
+A :class:`Report` is what a person is shown of one plan (or of several shown as one): the plan in
+the planner's symbols and the level it was made at; a :class:`LevelView` per level of the
+person's communication hierarchy, with the plan as plan schemas in their labels
+(``(GO {Hall, East Corridor} {East Corridor, Room 3})``, "N/A" where ActionUp is undefined, as in
+Fig. 7) and its *reading* ("GO to Corridor 2", "TAKE a Key from the KeyBox"); and, for a ground
+plan, every step in the person's labels and the plan read with navigation abbreviated ("GO to
+entrance offices 7, 8, 9, 18", "ASK Mary for key1"). How a plan becomes a report is
+:mod:`multihier.interaction.reporter`.
 
-- **PlanDown, type-filtered.** Each parameter of each action is refined, on its own, to the
-  ground vertices of its symbol that can stand there: a ground vertex may take parameter ``?p``
-  of an operator only if every precondition of the operator on ``?p`` over a predicate that no
-  operator adds holds of it in the initial ground state (``ask ?person``: ``(at ?person ?place)``
-  and ``(holds ?person ?key)`` — only people; ``go ?to``: ``(nav ?from ?to)`` — only places and
-  doors). Parameters are refined independently (a product, as a plan schema is), so a symbol
-  that stands for a key, a key box and a place in one abstract action (``(TAKE a7 a7 a7)``) reads
-  ``(TAKE key4 keybox r7)``.
-- **PlanUp** of the ground schema into level ``k`` of the person's hierarchy (Ψa of the
-  abstraction from the ground to ``k``), action by action; an action whose ActionUp is undefined
-  there (GO at a level of one symbol) is "N/A", as in Fig. 7.
-
-Each level is shown as plan schemas in the person's labels, symbols in the order of their level
-(``(GO {Hall, East Corridor} {East Corridor, Room 3})``), and as a *reading*: navigation as the
-destinations it goes to ("GO to Corridor 2", "GO to Room 7"; consecutive identical ones merged),
-the other actions as what is asked of whom ("TAKE a Key from the KeyBox", "ASK {Mark, Mary} for a
-Key"; above the ground a key is "a Key"). A ground plan is also read step by step
-(``(GO "Hall's desk" to "Hall's door")``) and abbreviated:
-
-- a door passed from inside its room to outside reads "GO out through door of office 6", from
-  outside in "GO in through door of office 12" (inside = the door's symbol at level 1 of the
-  person's hierarchy);
-- the places between read as one "GO to …" whose numbered places of one kind form a series
-  ("GO to entrance offices 7, 8, 9, 18"), leaving out a place of another kind met inside a
-  series (the junction between entrances 9 and 18);
-- the actions a person performs (performer from the domain) are requests: "ASK Mary for key1",
-  "UNLOCK door of office 9".
-
-A :class:`Report` is plain data (JSON round trip: :meth:`Report.to_json`, :meth:`Report.from_json`);
-:func:`render` gives its text.
+A report is plain data (JSON round trip: :meth:`Report.to_json`, :meth:`Report.from_json`);
+:func:`render` gives its text, :func:`plan_json` its plan as data.
 """
 
 from __future__ import annotations
 
 import math
-import re
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
-
-from multihier.model.graph import AnnotatedGraph
-from multihier.model.hierarchy import Hierarchy
-from multihier.planning.domain import Domain
-from multihier.planning.plan import Plan
-from multihier.planning.schema import PlanSchema, SchemaAction, schema_up
-from multihier.planning.state import Fact, StateAbstraction, psi_a
-
-#: Above the ground, an object of these vertex types is named by its kind, not by its label.
-GENERIC: Mapping[str, str] = {"key": "a Key"}
-
-#: How the actions of the indoor domain read; placeholders are the operator's parameters.
-TEMPLATES: Mapping[str, str] = {
-    "ask": "ASK {person} for {key}",
-    "take": "TAKE {key} from the {box}",
-    "unlock": "UNLOCK {door}",
-    "open": "OPEN {door}",
-}
-
-_SERIES = re.compile(r"^(?P<kind>.*?\S)\s+(?P<number>\d+)$")
-_PLACEHOLDER = re.compile(r"\{(\w+)\}")
-
 
 # -- the data ---------------------------------------------------------------------------------
 
@@ -97,7 +52,8 @@ class Step:
         )
 
 
-def _members(labels: Sequence[str]) -> str:
+def members_text(labels: Sequence[str]) -> str:
+    """A set of labels as the person reads it: the label alone, or ``{A, B}``."""
     return labels[0] if len(labels) == 1 else "{" + ", ".join(labels) + "}"
 
 
@@ -114,7 +70,7 @@ class SchemaView:
         return math.prod(len(a) for a in self.args)
 
     def __str__(self) -> str:
-        return "(" + " ".join([self.name.upper(), *(_members(a) for a in self.args)]) + ")"
+        return "(" + " ".join([self.name.upper(), *(members_text(a) for a in self.args)]) + ")"
 
 
 @dataclass(frozen=True, slots=True)
@@ -264,375 +220,6 @@ class Report:
         )
 
 
-# -- type-filtered PlanDown -------------------------------------------------------------------
-
-
-def slot_candidates(domain: Domain, init: Iterable[Fact]) -> dict[tuple[str, int], frozenset[str]]:
-    """For each (operator, parameter index) that some precondition constrains, the ground
-    vertices that may stand there (module notes); a slot absent from the result is free.
-
-    Only positive preconditions over predicates that no operator adds count: such a fact holds
-    in a reachable state only if it holds initially. An operator whose preconditions or
-    effects are not plain literals constrains nothing.
-    """
-    added: set[str] = set()
-    for op in domain.operators.values():
-        if op.effects is None:
-            return {}
-        added.update(lit.predicate for lit in op.effects if lit.positive)
-    by_predicate: dict[str, list[tuple[str, ...]]] = {}
-    for f in init:
-        by_predicate.setdefault(f.predicate, []).append(f.args)
-    out: dict[tuple[str, int], frozenset[str]] = {}
-    for name, op in domain.operators.items():
-        if op.preconditions is None:
-            continue
-        variables = [v for v, _ in op.parameters]
-        for lit in op.preconditions:
-            if not lit.positive or lit.predicate in added:
-                continue
-            rows = by_predicate.get(lit.predicate, [])
-            for pos, arg in enumerate(lit.args):
-                if arg not in variables:
-                    continue
-                j = variables.index(arg)
-                here = frozenset(r[pos] for r in rows if pos < len(r))
-                out[(name, j)] = out[(name, j)] & here if (name, j) in out else here
-    return out
-
-
-# -- the reporter -----------------------------------------------------------------------------
-
-
-class Reporter:
-    """Tells plans to one person: holds what does not change between reports (the slots'
-    candidates, Ψa of the person's abstractions, the order of their symbols)."""
-
-    def __init__(
-        self,
-        ground: AnnotatedGraph,
-        person: Hierarchy,
-        domain: Domain,
-        init: Iterable[Fact],
-    ) -> None:
-        self._ground = ground
-        self._person = person
-        self._domain = domain
-        self._slots = slot_candidates(domain, init)
-        self._operators = domain.operator_table()
-        self._sa: dict[int, StateAbstraction] = {}
-        self._order: dict[int, dict[str, int]] = {}
-        for k, graph in enumerate(person.levels):
-            self._order[k] = {v: i for i, v in enumerate(graph.vertices)}
-
-    @property
-    def person(self) -> Hierarchy:
-        return self._person
-
-    def _state_abstraction(self, level: int) -> StateAbstraction:
-        if level not in self._sa:
-            self._sa[level] = psi_a(self._person.abstraction(0, level), self._domain)
-        return self._sa[level]
-
-    def label(self, symbol: str) -> str:
-        """The person's word for a symbol of their hierarchy or of the ground."""
-        return self._person.label(symbol)
-
-    def performer(self, action: str) -> str:
-        """Who performs ``action``: the domain's performer, ``robot`` for an unknown one."""
-        op = self._domain.operators.get(action)
-        return op.performer if op is not None else "robot"
-
-    def ground_schema(self, plan: Plan, hierarchy: Hierarchy | None, level: int) -> PlanSchema:
-        """PlanDown of ``plan`` (over symbols of ``level`` of ``hierarchy``; the ground when
-        ``level`` is 0) to the ground, each parameter refined on its own and type-filtered."""
-        actions = []
-        for a in plan.actions:
-            sets = []
-            for j, s in enumerate(a.args):
-                ground = (
-                    frozenset([s])
-                    if level == 0 or hierarchy is None
-                    else hierarchy.ground_vertices(s)
-                )
-                allowed = self._slots.get((a.name, j))
-                kept = ground & allowed if allowed is not None else ground
-                sets.append(kept or ground)
-            actions.append(SchemaAction(a.name, tuple(sets)))
-        return PlanSchema(tuple(actions))
-
-    def _labels(self, symbols: Iterable[str], level: int) -> tuple[str, ...]:
-        order = self._order[level]
-        return tuple(self.label(s) for s in sorted(symbols, key=lambda s: (order.get(s, 0), s)))
-
-    def view(self, schema: PlanSchema, level: int, start: str) -> LevelView:
-        """The ground ``schema`` at ``level`` of the person's hierarchy, read from ``start``."""
-        actions: list[SchemaView | None] = []
-        up_actions: list[SchemaAction | None] = []
-        for a in schema.actions:
-            if level == 0:
-                up: SchemaAction | None = a
-            else:
-                one = schema_up(PlanSchema((a,)), self._state_abstraction(level), self._operators)
-                up = None if one is None else one.actions[0]
-            up_actions.append(up)
-            actions.append(
-                None
-                if up is None
-                else SchemaView(up.name, tuple(self._labels(s, level) for s in up.args))
-            )
-        here = self._person.supervertex(start, level) if level else start
-        reading = self._abstract_reading(schema, actions, here, level)
-        return LevelView(level, self._person.level_names[level], tuple(actions), reading)
-
-    def _abstract_reading(
-        self,
-        schema: PlanSchema,
-        actions: Sequence[SchemaView | None],
-        here: str | None,
-        level: int,
-    ) -> tuple[Step, ...]:
-        where: tuple[str, ...] = () if here is None else (self.label(here),)
-        out: list[Step] = []
-        for ground, view in zip(schema.actions, actions, strict=True):
-            if view is None:
-                continue
-            if view.name == "go" and len(view.args) == 2:
-                if view.args[1] != where:
-                    out.append(self.step("go", (view.args[1],)))
-                    where = view.args[1]
-                continue
-            words = []
-            for members, labels in zip(ground.args, view.args, strict=True):
-                types = {self._ground.vertices[v].type for v in members}
-                generic = GENERIC.get(next(iter(types))) if len(types) == 1 else None
-                words.append((generic,) if generic and level > 0 else labels)
-            shown = self._shown(view.name, len(words))
-            out.append(self.step(view.name, tuple(words[j] for j in shown)))
-        return tuple(out)
-
-    def _shown(self, action: str, arity: int) -> list[int]:
-        """The parameters a reading of ``action`` names, in the order it names them."""
-        template = TEMPLATES.get(action)
-        op = self._domain.operators.get(action)
-        if template is None or op is None or len(op.parameters) != arity:
-            return list(range(arity))
-        names = [v.lstrip("?") for v, _ in op.parameters]
-        wanted = _PLACEHOLDER.findall(template)
-        if not all(w in names for w in wanted):
-            return list(range(arity))
-        return [names.index(w) for w in wanted]
-
-    def step(self, action: str, words: tuple[tuple[str, ...], ...]) -> Step:
-        """The step of a reading that does ``action`` naming these words (label sets) in the
-        order its reading names them (for ``go``, one: the destination)."""
-        if action == "go":
-            text = f"GO to {_members(words[0])}"
-        else:
-            template = TEMPLATES.get(action)
-            names = _PLACEHOLDER.findall(template) if template is not None else []
-            if template is not None and len(names) == len(words):
-                filled = dict(zip(names, (_members(w) for w in words), strict=True))
-                text = _PLACEHOLDER.sub(lambda m: filled[m.group(1)], template)
-            else:
-                text = " ".join([action.upper(), *(_members(w) for w in words)])
-        return Step(text, self.performer(action), action, words)
-
-    def merge(self, readings: Sequence[Sequence[Step]]) -> tuple[Step, ...] | None:
-        """One reading for several: step by step, the words of each parameter joined
-        (``GO to {Room 11, Room 12}``, ``ASK {Mark, Mary} for a Key``); None when they do not
-        have the same steps (actions and parameters) in the same order."""
-        first = readings[0]
-        if any(len(r) != len(first) for r in readings):
-            return None
-        out = []
-        for steps in zip(*readings, strict=True):
-            head = steps[0]
-            if any(s.action != head.action or len(s.words) != len(head.words) for s in steps):
-                return None
-            if not head.action:
-                return None
-            words = tuple(
-                tuple(dict.fromkeys(w for s in steps for w in s.words[j]))
-                for j in range(len(head.words))
-            )
-            out.append(self.step(head.action, words))
-        return tuple(out)
-
-    def _phrase(self, name: str, words: Sequence[str]) -> str:
-        template = TEMPLATES.get(name)
-        op = self._domain.operators.get(name)
-        if template is not None and op is not None and len(op.parameters) == len(words):
-            slots = {v.lstrip("?"): w for (v, _), w in zip(op.parameters, words, strict=True)}
-            if all(p in slots for p in _PLACEHOLDER.findall(template)):
-                return _PLACEHOLDER.sub(lambda m: slots[m.group(1)], template)
-        return " ".join([name.upper(), *words])
-
-    # -- ground plans -----------------------------------------------------------------------
-
-    def steps(self, plan: Plan) -> tuple[Step, ...]:
-        """Every action of a ground plan in the person's labels, quoted:
-        ``(GO "Hall's desk" to "Hall's door")``."""
-        out = []
-        for a in plan.actions:
-            quoted = [f'"{self.label(s)}"' for s in a.args]
-            if a.name == "go" and len(quoted) == 2:
-                text = f"(GO {quoted[0]} to {quoted[1]})"
-            else:
-                text = "(" + self._phrase(a.name, quoted) + ")"
-            out.append(Step(text, self.performer(a.name)))
-        return tuple(out)
-
-    def ground_reading(self, plan: Plan) -> tuple[Step, ...]:
-        """A ground plan read with navigation abbreviated (module notes)."""
-        out: list[Step] = []
-        run: list[str] = []
-        for a in plan.actions:
-            if a.name == "go" and len(a.args) == 2:
-                if not run:
-                    run.append(a.args[0])
-                run.append(a.args[1])
-                continue
-            out.extend(self._run(run))
-            run = []
-            out.append(
-                Step(self._phrase(a.name, [self.label(s) for s in a.args]), self.performer(a.name))
-            )
-        out.extend(self._run(run))
-        return tuple(out)
-
-    def _inside(self, vertex: str) -> str | None:
-        return self._person.supervertex(vertex, 1) if self._person.height >= 1 else None
-
-    def _run(self, path: Sequence[str]) -> list[Step]:
-        """A navigation run (vertices, the start first) as GO steps."""
-        out: list[Step] = []
-        go = self.performer("go")
-        pending: list[str] = []
-        i = 1
-        while i < len(path):
-            v = path[i]
-            if self._ground.vertices[v].type == "door" and i + 1 < len(path):
-                before, door, after = (self._inside(x) for x in (path[i - 1], v, path[i + 1]))
-                way = (
-                    "in" if after == door != before else "out" if before == door != after else None
-                )
-                if way is not None:
-                    if pending:
-                        out.append(Step("GO to " + self._series(pending), go))
-                        pending = []
-                    out.append(Step(f"GO {way} through {self.label(v)}", go))
-                    i += 2
-                    continue
-            pending.append(v)
-            i += 1
-        if pending:
-            out.append(Step("GO to " + self._series(pending), go))
-        return out
-
-    def _series(self, vertices: Sequence[str]) -> str:
-        """Destinations in order, numbered places of one kind as a series."""
-        items = [(v, self.label(v), _SERIES.match(self.label(v))) for v in vertices]
-        kept = []
-        for k, (v, label, m) in enumerate(items):
-            if self._ground.vertices[v].type == "place" and 0 < k < len(items) - 1:
-                left, right = items[k - 1][2], items[k + 1][2]
-                own = m["kind"] if m else None
-                if left and right and left["kind"] == right["kind"] != own:
-                    continue  # a place of another kind inside a series
-            kept.append((label, m))
-        parts: list[str] = []
-        k = 0
-        while k < len(kept):
-            label, m = kept[k]
-            if m is None:
-                parts.append(label)
-                k += 1
-                continue
-            numbers = [m["number"]]
-            k += 1
-            while k < len(kept) and kept[k][1] is not None:
-                nxt = kept[k][1]
-                assert nxt is not None
-                if nxt["kind"] != m["kind"]:
-                    break
-                numbers.append(nxt["number"])
-                k += 1
-            kind = m["kind"] if len(numbers) == 1 else _plural(m["kind"])
-            parts.append(f"{kind} {', '.join(numbers)}")
-        return ", ".join(parts)
-
-    # -- the report --------------------------------------------------------------------------
-
-    def report(
-        self,
-        plan: Plan,
-        planning: Hierarchy,
-        planning_level: int,
-        *,
-        start: str,
-        level: int,
-        cost: float | None = None,
-        notes: Sequence[str] = (),
-        final: bool = False,
-        also: Sequence[tuple[Plan, Hierarchy, int]] = (),
-    ) -> Report:
-        """The report of ``plan`` (over symbols of ``planning_level`` of ``planning``, which
-        may be a restricted copy of the planning hierarchy), shown at ``level`` of the
-        person's hierarchy; the robot starts at ground vertex ``start``.
-
-        ``also`` holds more plans (each with its hierarchy and level) shown with it as one:
-        each level's reading joins theirs step by step where they have the same steps
-        (:meth:`merge`); the schemas, and the plan, are those of ``plan``; a ground plan's
-        steps and abbreviated reading are given only for a plan shown alone."""
-        schema = self.ground_schema(plan, planning, planning_level)
-        views = tuple(self.view(schema, k, start) for k in range(self._person.height + 1))
-        if also:
-            others = [
-                [self.view(self.ground_schema(p, h, lv), k, start) for p, h, lv in also]
-                for k in range(self._person.height + 1)
-            ]
-            merged = []
-            for view, more in zip(views, others, strict=True):
-                reading = self.merge([view.reading, *(m.reading for m in more)])
-                merged.append(
-                    view
-                    if reading is None
-                    else LevelView(view.level, view.name, view.actions, reading)
-                )
-            views = tuple(merged)
-        ground = planning_level == 0 and not also
-        return Report(
-            person=self._person.name,
-            level=min(level, self._person.height),
-            planning=planning.name,
-            planning_level=planning_level,
-            plan=str(plan),
-            views=views,
-            steps=self.steps(plan) if ground else (),
-            reading=self.ground_reading(plan) if ground else (),
-            cost=cost,
-            notes=tuple(notes),
-            final=final,
-            options=1 + len(also),
-            actions=tuple(
-                PlannedAction(
-                    a.name,
-                    a.args,
-                    tuple(self.label(s) if ground else s for s in a.args),
-                    self.performer(a.name),
-                )
-                for a in plan.actions
-            ),
-        )
-
-
-def _plural(kind: str) -> str:
-    head, _, last = kind.rpartition(" ")
-    last = last if last.endswith("s") else last + "s"
-    return f"{head} {last}" if head else last
-
-
 # -- text -------------------------------------------------------------------------------------
 
 
@@ -685,27 +272,36 @@ def _numbered(steps: Sequence[Step]) -> list[str]:
 
 
 def plan_json(report: Report) -> dict[str, Any]:
-    """The plan of ``report`` as data: hierarchy, level, text, cost, and each action with its
-    symbols, their labels and its performer."""
+    """The plan of ``report`` in the shape of ``multihier plan --json``: ``status``, ``plan``
+    (one step each: ``action``, ``args`` (vertex ids), ``labels`` (the person's words for ground
+    symbols), ``performer``, ``pddl``) and ``cost``; with the ``hierarchy`` and ``level`` the
+    plan is of and its ``text``."""
     return {
+        "status": "solved",
         "hierarchy": report.planning,
         "level": report.planning_level,
-        "plan": report.plan,
+        "text": report.plan,
+        "plan": [
+            {
+                "action": a.name,
+                "args": list(a.args),
+                "labels": list(a.labels),
+                "performer": a.performer,
+                "pddl": "(" + " ".join([a.name, *a.args]) + ")",
+            }
+            for a in report.actions
+        ],
         "cost": report.cost,
-        "actions": [a.to_json() for a in report.actions],
     }
 
 
 __all__ = [
-    "GENERIC",
-    "TEMPLATES",
     "LevelView",
     "PlannedAction",
     "Report",
-    "Reporter",
     "SchemaView",
     "Step",
+    "members_text",
     "plan_json",
     "render",
-    "slot_candidates",
 ]

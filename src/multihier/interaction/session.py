@@ -44,8 +44,6 @@ The phases of Sec. III-A and what the person can do:
 from __future__ import annotations
 
 import math
-import time
-from collections import OrderedDict, deque
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import replace
 from typing import Any
@@ -60,26 +58,19 @@ from multihier.interaction.commands import (
     help_text,
     parse_command,
 )
+from multihier.interaction.faithful import PlanCheck
 from multihier.interaction.goal import GoalError, distances, goal_candidates
-from multihier.interaction.report import Report, Reporter, render
+from multihier.interaction.planner import DEFAULT_PLANNER, MemoPlanner, make_planner
+from multihier.interaction.report import Report, render
+from multihier.interaction.reporter import Reporter
 from multihier.interaction.state import Option, Reply, SessionState, actions_of
 from multihier.model.hierarchy import Hierarchy, HierarchyKind
 from multihier.planning.alternatives import alternatives
 from multihier.planning.domain import Domain, resolve_domain
 from multihier.planning.hpwa import HPWAResult, hpwa
-from multihier.planning.levels import blocking_predicates
-from multihier.planning.planners import (
-    FastDownwardPlanner,
-    GuardedPlanner,
-    Planner,
-    PlannerResult,
-    PlannerStatus,
-    get_planner,
-)
 from multihier.planning.problem import check_facts
 from multihier.planning.region import (
     RegionCache,
-    navigable,
     navigation_types,
     object_closure,
     region,
@@ -89,14 +80,6 @@ from multihier.world import World
 
 FORMAT = "multihier-session/1"
 
-#: The planner a session uses unless told otherwise: Fast Downward with an optimal search, so
-#: that "the next plan by cost" means what it says (on small problems it costs no more time
-#: than the greedy search), falling back to the greedy search of the registry's
-#: ``fast-downward`` when the optimal one finds nothing within :data:`OPTIMAL_BUDGET` seconds.
-DEFAULT_PLANNER = "fast-downward-optimal"
-OPTIMAL_SEARCH = "astar(lmcut())"
-OPTIMAL_BUDGET = 2.0
-
 #: How many alternatives beyond the next one ``another`` asks for, to find plans of equal cost.
 LOOKAHEAD = 1
 
@@ -105,70 +88,6 @@ _TIE = 1e-6
 
 class SessionError(MultihierError):
     """A session that cannot be made or restored (no such person, a session of another world)."""
-
-
-# -- the embedded planner, remembered ------------------------------------------------------------
-
-
-class MemoPlanner:
-    """An embedded planner that answers a problem it has solved before from memory (the
-    person waits; undo, alternatives and replanning meet the same problems again)."""
-
-    def __init__(self, planner: Planner, size: int = 512) -> None:
-        self.name = planner.name
-        self.planner = planner
-        self.size = size
-        self._memo: OrderedDict[tuple[str, str], PlannerResult] = OrderedDict()
-        self.calls = 0
-        self.hits = 0
-
-    def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:
-        """The planner's result for the problem, from memory when it is known."""
-        self.calls += 1
-        key = (domain_pddl, problem_pddl)
-        known = self._memo.get(key)
-        if known is not None:
-            self.hits += 1
-            self._memo.move_to_end(key)
-            return replace(known, seconds=0.0)
-        result = self.planner.solve(domain_pddl, problem_pddl, timeout)
-        if result.status in (PlannerStatus.SOLVED, PlannerStatus.UNSOLVABLE):
-            self._memo[key] = result
-            while len(self._memo) > self.size:
-                self._memo.popitem(last=False)
-        return result
-
-
-class FallbackPlanner:
-    """A planner tried first within a budget, another one with the time left if it fails."""
-
-    def __init__(self, name: str, first: Planner, then: Planner, budget: float) -> None:
-        self.name = name
-        self.first = first
-        self.then = then
-        self.budget = budget
-
-    def solve(self, domain_pddl: str, problem_pddl: str, timeout: float) -> PlannerResult:
-        """The first planner's result when it ends within its budget, else the second's."""
-        start = time.perf_counter()
-        result = self.first.solve(domain_pddl, problem_pddl, min(timeout, self.budget))
-        if result.status is not PlannerStatus.TIMEOUT:
-            return replace(result, planner=self.name)
-        left = timeout - (time.perf_counter() - start)
-        if left <= 0:
-            return replace(result, planner=self.name)
-        second = self.then.solve(domain_pddl, problem_pddl, left)
-        return replace(second, seconds=time.perf_counter() - start, planner=self.name)
-
-
-def make_planner(name: str) -> Planner:
-    """The planner called ``name``: a registry name, or ``fast-downward-optimal`` (Fast
-    Downward with the search :data:`OPTIMAL_SEARCH` for :data:`OPTIMAL_BUDGET` seconds, then
-    the registry's ``fast-downward``)."""
-    if name == DEFAULT_PLANNER:
-        optimal = GuardedPlanner(name, FastDownwardPlanner(OPTIMAL_SEARCH, name=name))
-        return FallbackPlanner(name, optimal, get_planner("fast-downward"), OPTIMAL_BUDGET)
-    return get_planner(name)
 
 
 # -- the session --------------------------------------------------------------------------------
@@ -212,11 +131,9 @@ class Session:
             {*psi_o(model.ground, self.domain), *facts, Fact(self.domain.robot_at, (world.robot,))}
         )
         self.reporter = Reporter(model.ground, self.person, self.domain, self._init)
-        self._navigation = navigation_types(model.ground, self.domain)
-        self._navigable = navigable(model.ground, self._navigation)
-        self._blocking = blocking_predicates(self.domain)
-        self._openers = _openers(self.domain, self._blocking)
-        self._walls = _walls(self.domain, self._init, self._blocking)
+        self.check = PlanCheck(
+            model.ground, self.domain, self._init, navigation_types(model.ground, self.domain)
+        )
         self._reach = distances(model.ground, world.robot)
         self.state = SessionState(level=self.planning.height, shown=min(1, self.person.height))
         self.undo_stack: list[SessionState] = []
@@ -572,31 +489,17 @@ class Session:
         return self._plan(state, 0)
 
     def _informative(self, state: SessionState, option: Option) -> bool:
-        """False for an empty plan while the robot is not at the goal, and for a plan within
-        whose ground the robot cannot reach the goal past the closed doors it does not open."""
-        robot, goal = self.world.robot, state.goal
-        assert goal is not None
-        plan = option.plan
-        if not plan.actions:
-            return robot == goal
-        h = self._hierarchy(state, option.isolated)
-        level = option.level
-        symbols = set(plan.symbols())
-        for v in (robot, goal):
-            up = h.supervertex(v, level)
-            if up is not None:
-                symbols.add(up)
-        inside: set[str] = set()
-        for s in symbols:
-            if s in h:
-                inside |= h.ground_vertices(s)
-        schema = self.reporter.ground_schema(plan, h, level)
-        opened: set[str] = set()
-        for action in schema.actions:
-            for j in self._openers.get(action.name, ()):
-                opened |= action.args[j]
-        walls = (self._walls & inside) - opened
-        return _reaches(self.world.model.ground, robot, goal, inside - walls, self._navigation)
+        """Whether the plan of ``option`` says something true about the task
+        (:mod:`multihier.interaction.faithful`)."""
+        assert state.goal is not None
+        return self.check.informative(
+            option.plan,
+            self._hierarchy(state, option.isolated),
+            option.level,
+            robot=self.world.robot,
+            goal=state.goal,
+            schema_of=self.reporter.ground_schema,
+        )
 
     def _level_seeing(self, forbidden: frozenset[str]) -> int:
         """The highest planning level with a symbol that lies wholly inside ``forbidden``."""
@@ -807,80 +710,6 @@ def _planning_hierarchy(world: World, name: str | None) -> Hierarchy:
     if not found:
         raise SessionError(f"world {world.name!r} has no planning hierarchy")
     return found[0]
-
-
-def _openers(domain: Domain, blocking: frozenset[str]) -> dict[str, tuple[int, ...]]:
-    """For each operator that makes a blocking fact false (open, unlock), the parameters it
-    does so on."""
-    out: dict[str, tuple[int, ...]] = {}
-    for name, op in domain.operators.items():
-        variables = [v for v, _ in op.parameters]
-        found = {
-            variables.index(a)
-            for lit in op.effects or ()
-            if not lit.positive and lit.predicate in blocking
-            for a in lit.args
-            if a in variables
-        }
-        if found:
-            out[name] = tuple(sorted(found))
-    return out
-
-
-def _walls(domain: Domain, init: frozenset[Fact], blocking: frozenset[str]) -> frozenset[str]:
-    """The vertices with a blocking fact that no action removes for free: an action is free
-    when it needs no fact that some action adds (other than the robot's place) and its
-    conditions on blocking facts hold of the vertex. A closed door is no wall (it is opened
-    on the way); a locked one is (it takes a key)."""
-    added = {
-        lit.predicate
-        for op in domain.operators.values()
-        for lit in op.effects or ()
-        if lit.positive
-    } - {domain.robot_at}
-    facts: dict[str, set[str]] = {}
-    for f in init:
-        if f.predicate in blocking and len(f.args) == 1:
-            facts.setdefault(f.args[0], set()).add(f.predicate)
-    free: list[tuple[str, set[str], set[str]]] = []  # removed predicate, must hold, must not
-    for op in domain.operators.values():
-        pre = op.preconditions
-        if pre is None or any(lit.positive and lit.predicate in added for lit in pre):
-            continue
-        for eff in op.effects or ():
-            if eff.positive or eff.predicate not in blocking or len(eff.args) != 1:
-                continue
-            (x,) = eff.args
-            must = {lit.predicate for lit in pre if lit.positive and lit.args == (x,)}
-            must_not = {lit.predicate for lit in pre if not lit.positive and lit.args == (x,)}
-            free.append((eff.predicate, must & blocking, must_not & blocking))
-    out = set()
-    for v, here in facts.items():
-        removable = {p for p, must, must_not in free if must <= here and not must_not & here}
-        if here - removable:
-            out.add(v)
-    return frozenset(out)
-
-
-def _reaches(
-    ground: Any, source: str, target: str, inside: set[str] | frozenset[str], nav: Iterable[str]
-) -> bool:
-    """Whether ``target`` can be reached from ``source`` over edges of the types ``nav``
-    without leaving ``inside``."""
-    if source not in inside or target not in inside:
-        return source == target
-    types = set(nav)
-    seen = {source}
-    queue = deque([source])
-    while queue:
-        v = queue.popleft()
-        if v == target:
-            return True
-        for e in ground.out_edges(v):
-            if e.type in types and e.ter in inside and e.ter not in seen:
-                seen.add(e.ter)
-                queue.append(e.ter)
-    return False
 
 
 def _same_cost(a: float | None, b: float | None) -> bool:

@@ -8,7 +8,8 @@ to one ground vertex.
 Where a symbol goes (the rule of :func:`refine_symbol`): a symbol of an upper level stands for
 several ground vertices, and the robot should go where a person goes *to*, not where one passes
 through. Among the symbol's navigable ground vertices (those with a non-local relation such as
-nav), places are preferred to doors and to anything else; among those, a vertex that is not a
+nav), one the world marks with the annotation ``goal: true`` comes first; then places are
+preferred to doors and to anything else; among those, a vertex that is not a
 door nor an entrance (its type is door, or its id or label holds the word "door", "entrance"
 or "entry") is preferred; then the deepest one — the most nav steps inside the symbol away from
 its boundary (its vertices with a nav edge leaving it), e.g. a desk inside a room; then one with
@@ -114,12 +115,13 @@ def refine_symbol(world_or_graph: Any, symbol: str, domain: Domain | None = None
         raise GoalError(f"symbol {symbol!r} holds no place the robot can go to")
     depth = _depths(ground, frozenset(members), navigable)
 
-    def rank(v: str) -> tuple[int, int, int, int, str]:
+    def rank(v: str) -> tuple[int, int, int, int, int, str]:
         vertex = ground.vertices[v]
+        marked = 0 if vertex.annotations.get("goal") is True else 1
         kind = 0 if vertex.type == "place" else 1 if vertex.type == "door" else 2
         words = f"{vertex.id} {vertex.label or ''}".replace("_", " ")
         transit = int(vertex.type == "door" or bool(_TRANSIT.search(words)))
-        return (kind, transit, -depth.get(v, 0), int(vertex.label is None), v)
+        return (marked, kind, transit, -depth.get(v, 0), int(vertex.label is None), v)
 
     return min(candidates, key=rank)
 

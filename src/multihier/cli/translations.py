@@ -1,4 +1,4 @@
-"""``multihier demo``: the two shipped worlds and the symbol translations of the text.
+"""``multihier translations``: the two shipped worlds and the symbol translations of the text.
 
 For the office world (Sec. III-B), the planner's first abstract plan is ``(GO c1 c2)`` at level 3
 of the planning hierarchy; its parameters, refined to the ground and abstracted up the mail
@@ -150,8 +150,8 @@ def print_wheelchair_translations(world: World, out: Console) -> None:
     out.print(translation_table(model, "user", [room9], "planning", range(planning.height + 1)))
 
 
-def demo() -> None:
-    """Show the shipped worlds and the paper's symbol translations."""
+def translations() -> None:
+    """Show the shipped worlds and the paper's symbol translations (Fig. 7)."""
     console = stdout_console()
     office, wheelchair = load_example(OFFICE), load_example(WHEELCHAIR)
     console.print(
