@@ -1,5 +1,11 @@
 """Fast Downward, called directly on PDDL files (the build that ``up-fast-downward`` ships).
 
+A small task (domain and problem text of at most ``inprocess_limit`` characters, 100,000 by
+default) is translated in this process and searched by the search binary run directly
+(:mod:`.fd_inprocess`), which saves the start-up of two Python interpreters per call; its
+plans are those of the driver. A larger task, or a search alias other than ``lama-first``,
+goes through the driver, whose translation can be killed on timeout.
+
 The driver script ``fast-downward.py`` inside the installed ``up_fast_downward`` package is
 run as a process on a domain and a problem written to a temporary folder, which is also the
 working folder (the translator writes ``output.sas`` there). The plan is read from
@@ -21,6 +27,7 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 
+from multihier.planning.planners import fd_inprocess
 from multihier.planning.planners.process import ProcessOutcome, run_process_group
 from multihier.planning.planners.result import (
     GroundAction,
@@ -33,6 +40,11 @@ from multihier.planning.planners.result import (
 #: preferred operators, guided by the action costs. On the indoor domain it finds the same
 #: plans as ``lama-first`` and skips the landmark computation (see benchmarks/planner_cost.py).
 DEFAULT_SEARCH = "lazy_greedy([ff()], preferred=[ff()])"
+
+#: Tasks whose domain and problem text together have at most this many characters are
+#: translated in process. A translation cannot be interrupted; at this size it takes well
+#: under a second.
+INPROCESS_LIMIT = 100_000
 
 _UNSOLVABLE = {
     10: "the translator proved the task unsolvable",
@@ -82,6 +94,8 @@ class FastDownwardPlanner:
     ``search`` is a driver alias (``"lama-first"``) or a search expression
     (``"lazy_greedy([ff()], preferred=[ff()])"``, the default); ``translate_options`` are
     passed to the translator (for instance ``--invariant-generation-max-candidates 0``).
+    Tasks of at most ``inprocess_limit`` characters (domain plus problem) are translated in
+    this process; 0 sends every task through the driver.
     """
 
     def __init__(
@@ -91,12 +105,21 @@ class FastDownwardPlanner:
         translate_options: Sequence[str] = (),
         name: str = "fast-downward",
         driver: Path | None = None,
+        inprocess_limit: int = INPROCESS_LIMIT,
     ) -> None:
         self.name = name
         self.search = search
         self.translate_options = tuple(translate_options)
         self.driver = driver if driver is not None else find_driver()
+        self.inprocess_limit = inprocess_limit
         self._search_arguments = search_arguments(search)
+        self._inprocess_search = fd_inprocess.inprocess_search(search)
+        self._binary = fd_inprocess.search_binary(self.driver)
+        self._inprocess = self._inprocess_search is not None and self._binary.is_file()
+
+    def inprocess(self, domain_pddl: str, problem_pddl: str) -> bool:
+        """Return whether a task of this text is translated in this process."""
+        return self._inprocess and len(domain_pddl) + len(problem_pddl) <= self.inprocess_limit
 
     def command(self, domain: Path, problem: Path, plan: Path) -> list[str]:
         """Return the command line that solves ``problem`` and writes the plan to ``plan``."""
@@ -118,10 +141,39 @@ class FastDownwardPlanner:
             domain, problem, plan = work / "domain.pddl", work / "problem.pddl", work / "sas_plan"
             domain.write_text(domain_pddl, encoding="utf-8")
             problem.write_text(problem_pddl, encoding="utf-8")
-            remaining = timeout - (time.perf_counter() - start)
-            outcome = run_process_group(self.command(domain, problem, plan), work, remaining)
+            outcome: ProcessOutcome | None = None
+            if self.inprocess(domain_pddl, problem_pddl):
+                outcome = self._solve_inprocess(work, start + timeout)
+            if outcome is None:
+                remaining = timeout - (time.perf_counter() - start)
+                outcome = run_process_group(self.command(domain, problem, plan), work, remaining)
             plan_text = plan.read_text(encoding="utf-8") if plan.is_file() else None
         return self._result(outcome, plan_text, timeout, time.perf_counter() - start)
+
+    def _solve_inprocess(self, work: Path, deadline: float) -> ProcessOutcome | None:
+        """Return the outcome of translating here and searching in ``work`` until ``deadline``
+        (``perf_counter`` time), or None when the translator cannot be imported."""
+        try:
+            translator = fd_inprocess.load_translator(fd_inprocess.build_folder(self.driver))
+        except ImportError:
+            self._inprocess = False
+            return None
+        search = self._inprocess_search
+        assert search is not None
+        translated = fd_inprocess.translate(
+            translator,
+            work / "domain.pddl",
+            work / "problem.pddl",
+            work / fd_inprocess.SAS_FILE,
+            self.translate_options,
+            timeout=deadline - time.perf_counter(),
+        )
+        remaining = deadline - time.perf_counter()
+        if translated is None or remaining <= 0:
+            return ProcessOutcome(None, "", "")
+        if translated.returncode != 0:
+            return translated.as_process()
+        return fd_inprocess.run_search(self._binary, search, work, remaining)
 
     def _result(
         self, outcome: ProcessOutcome, plan_text: str | None, timeout: float, seconds: float
