@@ -6,6 +6,7 @@ must hold at each step and the goal at the end.
 
 from __future__ import annotations
 
+import ast
 import importlib
 import importlib.util
 import os
@@ -37,7 +38,8 @@ from multihier.planning.planners import (
     unregister_planner,
 )
 from multihier.planning.planners.deadline import Failed, Finished, Stopped, run_with_deadline
-from multihier.planning.planners.fast_downward import exit_status, parse_sas_plan
+from multihier.planning.planners import fd_inprocess
+from multihier.planning.planners.fast_downward import exit_status, find_driver, parse_sas_plan
 from multihier.planning.planners.process import run_process_group
 from multihier.planning.planners.pyperplan_search import strips_for_pyperplan
 
@@ -465,3 +467,178 @@ def test_malformed_text_is_a_pddl_text_error(text: str, fragment: str) -> None:
 def test_unified_planning_engine_that_is_not_a_planner_is_refused() -> None:
     with pytest.raises(PlannerError, match="not a planner"):
         get_planner("up:sequential_plan_validator")
+
+
+# --- Fast Downward's translator in process -------------------------------------------------
+
+
+def bits_problem(bits: int) -> tuple[str, str]:
+    """Return a task that translates at once and whose blind search needs 2**bits states."""
+    domain = (
+        "(define (domain bits) (:requirements :strips :typing) (:types bit)"
+        " (:predicates (on ?b - bit))"
+        " (:action set :parameters (?b - bit) :precondition (not (on ?b)) :effect (on ?b))"
+        " (:action clear :parameters (?b - bit) :precondition (on ?b) :effect (not (on ?b))))"
+    ).replace(":strips :typing", ":strips :typing :negative-preconditions")
+    names = " ".join(f"b{i}" for i in range(bits))
+    goal = " ".join(f"(on b{i})" for i in range(bits))
+    problem = (
+        f"(define (problem bits-{bits}) (:domain bits) (:objects {names} - bit) (:init)"
+        f" (:goal (and {goal})))"
+    )
+    return domain, problem
+
+
+def wheelchair_problem() -> tuple[str, str]:
+    """Return the ground problem of the shipped wheelchair world (to the desk) as PDDL."""
+    from multihier.cli.planning import export_problem
+    from multihier.world import load_example
+
+    return export_problem(load_example("wheelchair"), "Desk").to_pddl()
+
+
+def same_result(first: PlannerResult, second: PlannerResult) -> bool:
+    return (first.status, first.actions, first.cost) == (second.status, second.actions, second.cost)
+
+
+@pytest.mark.parametrize("name", ["trivial", "costs", "negative", "unsolvable", "wheelchair"])
+@pytest.mark.parametrize(
+    "search", ["lazy_greedy([ff()], preferred=[ff()])", "lama-first", "astar(lmcut())"]
+)
+def test_in_process_translation_gives_the_plans_of_the_driver(name: str, search: str) -> None:
+    domain, problem = wheelchair_problem() if name == "wheelchair" else fixture(name)
+    here = FastDownwardPlanner(search)
+    driver = FastDownwardPlanner(search, inprocess_limit=0)
+    assert here.inprocess(domain, problem)
+    assert not driver.inprocess(domain, problem)
+    fast, reference = here.solve(domain, problem, TIMEOUT), driver.solve(domain, problem, TIMEOUT)
+    assert same_result(fast, reference), (fast, reference)
+    expected = PlannerStatus.UNSOLVABLE if name == "unsolvable" else PlannerStatus.SOLVED
+    assert fast.status is expected
+
+
+def test_small_tasks_are_translated_in_process_and_large_ones_by_the_driver(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    calls: list[Path] = []
+    original = fd_inprocess.translate
+
+    def spy(translator: Any, domain: Path, *args: Any, **kwargs: Any) -> Any:
+        calls.append(domain)
+        return original(translator, domain, *args, **kwargs)
+
+    monkeypatch.setattr(fd_inprocess, "translate", spy)
+    domain, problem = fixture("trivial")
+    planner = FastDownwardPlanner(inprocess_limit=len(domain) + len(problem))
+    assert planner.solve(domain, problem, TIMEOUT).solved
+    assert len(calls) == 1
+    longer = problem.replace("(nav a b)", "(nav a b) (nav a b)")
+    assert not planner.inprocess(domain, longer)
+    assert planner.solve(domain, longer, TIMEOUT).solved
+    assert len(calls) == 1  # the driver translated it
+
+
+def test_aliases_other_than_lama_first_go_through_the_driver() -> None:
+    domain, problem = fixture("costs")
+    planner = FastDownwardPlanner("seq-opt-bjolp")
+    assert not planner.inprocess(domain, problem)
+    result = planner.solve(domain, problem, TIMEOUT)
+    assert result.solved
+    assert result.cost == 30
+
+
+def test_lama_first_expression_is_the_drivers() -> None:
+    aliases = find_driver().parent / "driver" / "aliases.py"
+    tree = ast.parse(aliases.read_text(encoding="utf-8"))
+    found = [
+        ast.literal_eval(node.value)
+        for node in tree.body
+        if isinstance(node, ast.Assign)
+        and isinstance(node.targets[0], ast.Subscript)
+        and ast.literal_eval(node.targets[0].slice) == "lama-first"
+    ]
+    assert found == [["--search", fd_inprocess.SEARCH_ALIASES["lama-first"]]]
+
+
+def test_in_process_translation_prints_nothing(capfd: pytest.CaptureFixture[str]) -> None:
+    domain, problem = fixture("trivial")
+    assert FastDownwardPlanner().solve(domain, problem, TIMEOUT).solved
+    captured = capfd.readouterr()
+    assert (captured.out, captured.err) == ("", "")
+
+
+def test_in_process_translator_errors_are_error_results() -> None:
+    domain, problem = fixture("trivial")
+    broken = problem.replace("(nav a b)", "(nav a zzz)")
+    for planner in (FastDownwardPlanner(), FastDownwardPlanner(inprocess_limit=0)):
+        result = planner.solve(domain, broken, TIMEOUT)
+        assert result.status is PlannerStatus.ERROR
+        assert "exit code" in result.message
+    unparsable = FastDownwardPlanner().solve(domain, "(define (problem", TIMEOUT)
+    assert unparsable.status is PlannerStatus.ERROR
+    assert "exit code 31" in unparsable.message
+
+
+def test_unknown_translator_option_is_an_error_result() -> None:
+    domain, problem = fixture("trivial")
+    result = FastDownwardPlanner(translate_options=["--no-such-option"]).solve(
+        domain, problem, TIMEOUT
+    )
+    assert result.status is PlannerStatus.ERROR
+    assert "--no-such-option" in result.message
+    # a known option still works afterwards: the translator's options are set per call
+    again = FastDownwardPlanner(translate_options=["--invariant-generation-max-candidates", "0"])
+    assert again.solve(domain, problem, TIMEOUT).solved
+
+
+def test_in_process_search_timeout_kills_the_search(private_tmp: Path) -> None:
+    domain, problem = bits_problem(24)
+    planner = FastDownwardPlanner("astar(blind())")
+    assert planner.inprocess(domain, problem)
+    result = planner.solve(domain, problem, 1.0)
+    assert result.status is PlannerStatus.TIMEOUT
+    assert live_processes_in(private_tmp) == []
+    assert list(private_tmp.iterdir()) == []
+
+
+def test_busy_translator_lock_gives_a_timeout() -> None:
+    domain, problem = fixture("trivial")
+    planner = FastDownwardPlanner()
+    planner.solve(domain, problem, TIMEOUT)  # imports the translator
+    with fd_inprocess._LOCK:
+        result = planner.solve(domain, problem, 0.05)
+    assert result.status is PlannerStatus.TIMEOUT
+    assert planner.solve(domain, problem, TIMEOUT).solved
+
+
+def test_concurrent_calls_get_their_own_plans() -> None:
+    tasks = {name: fixture(name) for name in ("trivial", "costs", "negative")}
+    planner = FastDownwardPlanner()
+    expected = {name: planner.solve(*task, TIMEOUT) for name, task in tasks.items()}
+    results: dict[tuple[str, int], PlannerResult] = {}
+
+    def work(name: str, index: int) -> None:
+        results[name, index] = planner.solve(*tasks[name], TIMEOUT)
+
+    threads = [threading.Thread(target=work, args=(n, i)) for n in tasks for i in range(3)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert len(results) == 9
+    for (name, _), result in results.items():
+        assert same_result(result, expected[name]), name
+
+
+def test_translator_that_cannot_be_imported_falls_back_to_the_driver(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def missing(folder: Path) -> Any:
+        raise ImportError(f"no translator in {folder}")
+
+    monkeypatch.setattr(fd_inprocess, "load_translator", missing)
+    domain, problem = fixture("costs")
+    planner = FastDownwardPlanner()
+    result = planner.solve(domain, problem, TIMEOUT)
+    assert result.solved
+    assert not planner.inprocess(domain, problem)
