@@ -24,6 +24,7 @@ from multihier.bench import (
     bench_steps,
     optimal_cost,
     plot_results,
+    read_json,
     run_bench,
     write_json,
 )
@@ -85,6 +86,7 @@ def test_tiny_bench_writes_every_field_and_a_png(tmp_path: Path) -> None:
     assert small["median_flat_over_hpwa"] is not None
     assert data["sizes"][1]["summary"]["flat_median_seconds"] is None
     assert (tmp_path / "fig3.png").read_bytes().startswith(PNG_MAGIC)
+    assert read_json(tmp_path / "bench.json") == result
 
 
 def test_optimal_cost_is_na_behind_a_locked_door() -> None:

@@ -8,18 +8,20 @@ planned by HPWA (:func:`~multihier.planning.hpwa.hpwa`) and flat
 (:func:`~multihier.planning.hpwa.flat_plan`) with the same embedded planner. Flat planning is
 skipped above ``flat_limit`` places (it takes minutes there) and marked as skipped.
 
-What is measured for each run, in a process of its own (forked, so that the world is shared
-and the counters start at zero):
+What is measured for each run, in this process after one warm-up task (:func:`warm_up`: what
+loads on first use is loaded once, as in a long-lived robot process):
 
 - ``seconds``: the wall time of the call, translation included (building each level's problem,
   writing its PDDL text, validating the plan); ``planner_seconds``: the part spent in the
   embedded planner (the sum over every level and attempt); ``translation_seconds`` the rest;
-- ``python_peak_bytes``: the peak of the Python heap of the run (``tracemalloc``; None when
-  memory is not traced, which spares its overhead) and ``planner_peak_bytes``: the largest
-  resident set of the planner processes (the run's descendants, summed over those alive),
-  sampled every :data:`SAMPLE_SECONDS` with psutil. ``getrusage(RUSAGE_CHILDREN).ru_maxrss``
-  cannot be used: a child started by fork (or vfork) and exec keeps the high-water mark of
-  its parent, so it reports the size of the run's own process;
+- ``python_peak_bytes``: the peak of the Python heap (``tracemalloc``) of a second run of the
+  same task in a forked process (tracing slows Python code down; a fork shares the world and
+  traces this run alone; None when memory is not traced), and
+  ``planner_peak_bytes``: the largest resident set of the planner processes (the run's
+  descendants, summed over those alive; a translator run in this process is not among them),
+  sampled every :data:`SAMPLE_SECONDS` (a process shorter than that may be missed: 0).
+  ``getrusage(RUSAGE_CHILDREN).ru_maxrss`` cannot be used: a child started by fork (or
+  vfork) and exec keeps its parent's high-water mark, so it reports the size of this process;
 - ``cost`` (the navigation weight of the plan), ``steps``, ``success`` (solved and validated
   on the ground problem), and what HPWA had to do (levels, backtracking, fell back flat).
 
@@ -69,7 +71,7 @@ from multihier.world.generate import generate_building, sample_tasks
 from multihier.world.world import World
 
 DEFAULT_SIZES: tuple[int, ...] = (1000, 3000, 10000, 30000, 100000)
-SAMPLE_SECONDS = 0.05
+SAMPLE_SECONDS = 0.005
 """How often the planner processes' memory is sampled."""
 GRACE_SECONDS = 60.0
 """How long past its timeout a run's process may take before it is killed."""
@@ -242,6 +244,7 @@ def run_bench(config: BenchConfig, progress: Progress | None = None) -> BenchRes
     if config.tasks < 1:
         raise BenchError(f"bench: tasks must be at least 1, got {config.tasks}")
     planner = get_planner(config.planner)
+    warm_up(planner, config.seed)
     start = time.perf_counter()
     started = datetime.now(UTC).isoformat(timespec="seconds")
     sizes = tuple(_run_size(size, config, planner, progress) for size in config.sizes)
@@ -271,12 +274,12 @@ def _run_size(
     skip_flat = size > config.flat_limit
     tasks = []
     for goal in sample_tasks(world, config.tasks, config.seed):
-        h = measure_run(world, goal, "hpwa", planner, config.timeout, memory=config.memory)
+        h = _timed_and_traced(world, goal, "hpwa", planner, config)
         if progress is not None:
             progress(f"{size} places: HPWA to {goal} {h.status} in {h.seconds:.2f} s")
         f = None
         if not skip_flat:
-            f = measure_run(world, goal, "flat", planner, config.timeout, memory=config.memory)
+            f = _timed_and_traced(world, goal, "flat", planner, config)
             if progress is not None:
                 progress(f"{size} places: flat to {goal} {f.status} in {f.seconds:.2f} s")
         needs_key, optimal = optimal_cost(world, goal)
@@ -294,6 +297,26 @@ def _run_size(
         tasks=tuple(tasks),
         summary=summarise(tasks),
     )
+
+
+def _timed_and_traced(
+    world: World, goal: str, mode: str, planner: Planner, config: BenchConfig
+) -> RunMeasure:
+    """A run timed in this process without tracemalloc and, when ``config.memory``, the
+    Python peak of a second, traced run of the same task in a forked process."""
+    timed = measure_run(world, goal, mode, planner, config.timeout)
+    if not config.memory:
+        return timed
+    traced = measure_run(world, goal, mode, planner, config.timeout, memory=True, fork=True)
+    return dataclasses.replace(timed, python_peak_bytes=traced.python_peak_bytes)
+
+
+def warm_up(planner: Planner, seed: int = 0) -> None:
+    """Plan one task on a small building in this process, so that what the planner and HPWA
+    load on first use (the domain, a translator module) is loaded before runs are forked."""
+    world, _, _ = prepare_world(100, seed)
+    for goal in sample_tasks(world, 1, seed):
+        hpwa(world, goal, planner=planner, timeout=60.0)
 
 
 def _median(values: Sequence[float]) -> float | None:
@@ -343,28 +366,43 @@ def measure_run(
     planner: Planner,
     timeout: float,
     *,
-    memory: bool = True,
+    memory: bool = False,
+    fork: bool = False,
 ) -> RunMeasure:
-    """Plan ``goal`` in ``world`` by ``mode`` (``"hpwa"`` or ``"flat"``) in a forked process;
-    returns its :class:`RunMeasure`. A process that outlives ``timeout`` by
-    :data:`GRACE_SECONDS` is killed and reported with status ``killed``."""
+    """Plan ``goal`` in ``world`` by ``mode`` (``"hpwa"`` or ``"flat"``); returns its
+    :class:`RunMeasure`. ``memory`` traces the Python heap; ``fork`` runs it in a forked
+    process (killed, status ``killed``, should it outlive ``timeout`` by
+    :data:`GRACE_SECONDS`), so that the heap traced is this run's alone."""
     if mode not in ("hpwa", "flat"):
         raise BenchError(f"bench: unknown mode {mode!r} (hpwa or flat)")
+    start = time.perf_counter()
+    data: dict[str, Any] | None
+    if fork:
+        data, ended = _forked(world, goal, mode, planner, timeout, memory=memory)
+    else:
+        data, ended = _run_once(world, goal, mode, planner, timeout, memory=memory), None
+    if data is None or "error" in data:
+        message = data["error"] if data else f"the run's process ended (code {ended})"
+        status = "error" if data else "killed"
+        return RunMeasure(
+            status, False, time.perf_counter() - start, 0.0, 0.0, None, 0, None, None,
+            False, False, message,
+        )  # fmt: skip
+    levels = tuple(LevelMeasure(**lv) for lv in data.pop("levels"))
+    return RunMeasure(**data, levels=levels)
+
+
+def _forked(
+    world: World, goal: str, mode: str, planner: Planner, timeout: float, *, memory: bool
+) -> tuple[dict[str, Any] | None, int | None]:
     ctx = multiprocessing.get_context("fork")
     receive, send = ctx.Pipe(duplex=False)
     process = ctx.Process(
         target=_worker,
-        args=(send, world),
-        kwargs={
-            "goal": goal,
-            "mode": mode,
-            "planner": planner,
-            "timeout": timeout,
-            "memory": memory,
-        },
+        args=(send, world, goal, mode, planner, timeout),
+        kwargs={"memory": memory},
         daemon=True,
     )
-    start = time.perf_counter()
     process.start()
     send.close()
     data: dict[str, Any] | None = None
@@ -378,27 +416,20 @@ def measure_run(
         if data is None and process.is_alive():
             process.kill()
         process.join()
-    if data is None or "error" in data:
-        message = data["error"] if data else f"the run's process ended (code {process.exitcode})"
-        status = "error" if data else "killed"
-        return RunMeasure(
-            status, False, time.perf_counter() - start, 0.0, 0.0, None, 0, None, None,
-            False, False, message,
-        )  # fmt: skip
-    levels = tuple(LevelMeasure(**lv) for lv in data.pop("levels"))
-    return RunMeasure(**data, levels=levels)
+    return data, process.exitcode
 
 
-def _worker(
-    send: Connection,
-    world: World,
-    *,
-    goal: str,
-    mode: str,
-    planner: Planner,
-    timeout: float,
-    memory: bool,
-) -> None:
+def _worker(send: Connection, *args: Any, memory: bool) -> None:
+    try:
+        send.send(_run_once(*args, memory=memory))
+    finally:
+        send.close()
+
+
+def _run_once(
+    world: World, goal: str, mode: str, planner: Planner, timeout: float, *, memory: bool
+) -> dict[str, Any]:
+    """One run in this process: its figures as a dict, or ``{"error": ...}``."""
     try:
         if memory:
             tracemalloc.start()
@@ -410,25 +441,28 @@ def _worker(
                 result = flat_plan(world, goal, planner=planner, timeout=timeout)
             seconds = time.perf_counter() - start
         peak = tracemalloc.get_traced_memory()[1] if memory else None
-        rss = children.peak
-        send.send(_row(result, seconds, peak, rss))
-    except BaseException as exc:  # reported to the parent, which carries on
-        send.send({"error": f"{type(exc).__name__}: {exc}"})
+        return _row(result, seconds, peak, children.peak)
+    except Exception as exc:  # reported with the run, the benchmark carries on
+        return {"error": f"{type(exc).__name__}: {exc}"}
     finally:
-        send.close()
+        if memory:
+            tracemalloc.stop()
 
 
 class _ChildMemory:
-    """Samples, in a thread, the summed resident set of this process's live descendants; a
-    child not yet past its exec (same command line as this process) is not counted."""
+    """Samples, in a thread, the summed resident set of this process's live descendants, read
+    from ``/proc`` (``task/*/children`` and ``statm``; psutil where that is missing). A child
+    not yet past its exec (this process's command line) is not counted."""
 
     def __init__(self, interval: float = SAMPLE_SECONDS) -> None:
         self.interval = interval
         self.peak = 0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, daemon=True)
-        self._me = psutil.Process()
-        self._cmdline = self._me.cmdline()
+        self._pid = os.getpid()
+        self._cmdline = _read_proc(self._pid, "cmdline")
+        self._proc = self._cmdline is not None and Path(f"/proc/{self._pid}/task").is_dir()
+        self._page = os.sysconf("SC_PAGE_SIZE") if self._proc else 0
 
     def __enter__(self) -> _ChildMemory:
         self._thread.start()
@@ -440,15 +474,54 @@ class _ChildMemory:
 
     def _loop(self) -> None:
         while not self._stop.wait(self.interval):
-            total = 0
-            for child in self._me.children(recursive=True):
-                try:
-                    if child.cmdline() == self._cmdline:
-                        continue
-                    total += child.memory_info().rss
-                except psutil.Error:
-                    continue
+            total = self._sample_proc() if self._proc else _sample_psutil()
             self.peak = max(self.peak, total)
+
+    def _sample_proc(self) -> int:
+        total = 0
+        stack = _proc_children(self._pid)
+        while stack:
+            pid = stack.pop()
+            statm = _read_proc(pid, "statm")
+            if statm is None or _read_proc(pid, "cmdline") == self._cmdline:
+                continue
+            total += int(statm.split()[1]) * self._page
+            stack.extend(_proc_children(pid))
+        return total
+
+
+def _read_proc(pid: int, name: str) -> str | None:
+    try:
+        return Path(f"/proc/{pid}/{name}").read_text(encoding="utf-8", errors="replace")
+    except (OSError, IndexError):
+        return None
+
+
+def _proc_children(pid: int) -> list[int]:
+    out: list[int] = []
+    try:
+        tasks = list(Path(f"/proc/{pid}/task").iterdir())
+    except OSError:
+        return out
+    for task in tasks:
+        try:
+            out.extend(int(w) for w in (task / "children").read_text().split())
+        except OSError:
+            continue
+    return out
+
+
+def _sample_psutil() -> int:
+    me = psutil.Process()
+    cmdline = me.cmdline()
+    total = 0
+    for child in me.children(recursive=True):
+        try:
+            if child.cmdline() != cmdline:
+                total += child.memory_info().rss
+        except psutil.Error:
+            continue
+    return total
 
 
 def _row(result: HPWAResult, seconds: float, peak: int | None, rss: int) -> dict[str, Any]:
@@ -538,11 +611,12 @@ def run_tuning(
     world = generate_building(places, seed)
     goals = sample_tasks(world, tasks, seed + 1)
     engine = get_planner(planner)
+    warm_up(engine, seed)
     resolve_domain(world)
 
     def cost(hierarchy: Any, goal: str) -> float:
         planned = with_planning_hierarchy(world, hierarchy)
-        run = measure_run(planned, goal, "hpwa", engine, timeout, memory=False)
+        run = measure_run(planned, goal, "hpwa", engine, timeout)
         if progress is not None:
             progress(f"tuning {places} places: {goal} {run.status} in {run.seconds:.2f} s")
         return run.seconds if run.success else 2 * timeout
@@ -589,6 +663,51 @@ def write_json(result: BenchResult, path: Path) -> None:
     path.write_text(json.dumps(result.to_json(), indent=2) + "\n", encoding="utf-8")
 
 
+def read_json(path: Path) -> BenchResult:
+    """The :class:`BenchResult` that :func:`write_json` wrote to ``path`` (to plot it again)."""
+    import json
+
+    data = json.loads(path.read_text(encoding="utf-8"))
+
+    def run(d: dict[str, Any] | None) -> RunMeasure | None:
+        if d is None:
+            return None
+        levels = tuple(
+            LevelMeasure(**{**lv, "backtracking": tuple(lv["backtracking"])}) for lv in d["levels"]
+        )
+        return RunMeasure(**{**d, "levels": levels})
+
+    def size(d: dict[str, Any]) -> SizeMeasure:
+        tasks = []
+        for t in d["tasks"]:
+            h = run(t["hpwa"])
+            assert h is not None
+            tasks.append(TaskMeasure(**{**t, "hpwa": h, "flat": run(t["flat"])}))
+        summary = SizeSummary(**d["summary"])
+        return SizeMeasure(
+            **{**d, "levels": tuple(d["levels"]), "tasks": tuple(tasks), "summary": summary}
+        )
+
+    tuning = None
+    if data.get("tuning") is not None:
+        t = data["tuning"]
+        candidates = tuple(
+            CandidateMeasure(**{**c, "costs": tuple(c["costs"])}) for c in t["candidates"]
+        )
+        tuning = TuningMeasure(
+            **{**t, "goals": tuple(t["goals"]), "candidates": candidates, "best": tuple(t["best"])}
+        )
+    config = BenchConfig(**{**data["config"], "sizes": tuple(data["config"]["sizes"])})
+    return BenchResult(
+        config,
+        data["machine"],
+        data["started"],
+        tuple(size(d) for d in data["sizes"]),
+        tuning,
+        data["seconds"],
+    )
+
+
 @dataclass
 class _Series:
     sizes: list[int] = field(default_factory=list)
@@ -598,7 +717,7 @@ class _Series:
 
 def plot_results(result: BenchResult, path: Path) -> None:
     """Draw Fig. 3 as a PNG at ``path``: wall time per task against places, flat and HPWA
-    (medians joined, each task a dot, log-log), and the planner's peak memory."""
+    (medians joined, each task a dot, log-log), and the planner's peak memory (median)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -615,7 +734,7 @@ def plot_results(result: BenchResult, path: Path) -> None:
             if done:
                 line.sizes.append(s.size)
                 line.medians.append(statistics.median(r.seconds for r in done))
-                peak = max(r.planner_peak_bytes for r in done) / 2**20
+                peak = statistics.median(r.planner_peak_bytes for r in done) / 2**20
                 memory[name].append((s.size, peak))
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
     for name, colour in (("flat", "tab:red"), ("HPWA", "tab:blue")):
@@ -631,7 +750,7 @@ def plot_results(result: BenchResult, path: Path) -> None:
     left.set(xscale="log", yscale="log", xlabel="places", ylabel="wall time per task (s)")
     left.set_title(f"Planning time, {result.config.planner}")
     right.set(xscale="log", xlabel="places", ylabel="planner peak RSS (MiB)")
-    right.set_title("Planner memory (largest run)")
+    right.set_title("Planner memory (median run)")
     for ax in (left, right):
         ax.grid(True, which="both", alpha=0.3)
         if ax.get_legend_handles_labels()[0]:

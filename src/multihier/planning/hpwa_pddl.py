@@ -376,8 +376,12 @@ class _Run:
             else [o for o in self.problem.objects if o not in self.mobile]
         )
         found: list[tuple[frozenset[str] | None, str]] = []
-        region = frozenset(s for s in mentioned if s in graph.vertices)
         named = frozenset(m for m in mentioned if m in self.mobile)
+        # a mobile object the plan names stays itself above: its region is where it lies
+        region = frozenset(s for s in mentioned if s in graph.vertices) | frozenset(
+            where[m] for m in named if m in where
+        )
+        region = _connected(graph, region, frozenset(where.get(a) for a in self.problem.agents))
         total = len(symbols) + len(self.mobile)
         if k == 0 and roles:
             p = self.problem
@@ -676,6 +680,52 @@ def _mobile(h: Hierarchy) -> frozenset[str]:
         if edges and all(e.annotations.get("dynamic") for e in edges):
             found.append(v.id)
     return frozenset(found)
+
+
+def _connected(graph: Any, region: frozenset[str], start: frozenset[str | None]) -> frozenset[str]:
+    """``region`` with the symbols of a shortest path (in ``graph``, either direction) from each
+    of its parts to the part holding ``start`` (the agents' symbols) added."""
+    if not region:
+        return region
+    seeds = sorted(s for s in start if s is not None and s in region) or [min(region)]
+    joined = set(_component(graph, seeds[0], region))
+    for s in sorted(region):
+        if s in joined:
+            continue
+        parent: dict[str, str | None] = {s: None}
+        queue = [s]
+        reached: str | None = None
+        while queue and reached is None:
+            nxt = []
+            for u in queue:
+                for w in sorted(graph.neighbours(u)):
+                    if w not in parent:
+                        parent[w] = u
+                        if w in joined:
+                            reached = w
+                            break
+                        nxt.append(w)
+                if reached is not None:
+                    break
+            queue = nxt
+        node = reached
+        while node is not None:
+            joined.add(node)
+            node = parent[node]
+        joined |= _component(graph, s, region)
+    return frozenset(joined | region)
+
+
+def _component(graph: Any, start: str, region: frozenset[str]) -> set[str]:
+    """The symbols of ``region`` reachable from ``start`` inside ``region``."""
+    seen = {start}
+    stack = [start]
+    while stack:
+        for w in graph.neighbours(stack.pop()):
+            if w in region and w not in seen:
+                seen.add(w)
+                stack.append(w)
+    return seen
 
 
 def _isolated(h: Hierarchy) -> frozenset[str]:

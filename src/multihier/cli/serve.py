@@ -1,0 +1,59 @@
+"""``multihier serve`` (the planning service over HTTP) and ``multihier user add NAME``."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from multihier.cli.common import guarded
+from multihier.service import store
+from multihier.service.auth import add_person
+
+DbOption = Annotated[
+    str,
+    typer.Option(
+        "--db",
+        metavar="URL",
+        help="The database, an SQLAlchemy URL (an SQLite file is created on first start).",
+    ),
+]
+
+
+def serve(
+    db: DbOption = store.DEFAULT_DB,
+    host: Annotated[str, typer.Option("--host", help="The address to listen on.")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", help="The port to listen on.")] = 8000,
+) -> None:
+    """Run the planning service (OpenAPI description at /docs and /openapi.json)."""
+    import uvicorn
+
+    from multihier.service import create_app
+
+    uvicorn.run(create_app(db), host=host, port=port, log_level="info")
+
+
+def user_add(
+    name: Annotated[str, typer.Argument(help="The person's name.")],
+    admin: Annotated[bool, typer.Option("--admin", help="May manage worlds and people.")] = False,
+    db: DbOption = store.DEFAULT_DB,
+) -> None:
+    """Make a person of the service and print their token (shown only this once)."""
+    engine = store.make_engine(db)
+    try:
+        store.migrate(engine)
+        with store.transaction(engine) as conn:
+            _person, token = add_person(conn, name, admin=admin)
+    finally:
+        engine.dispose()
+    typer.echo(token)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``serve`` and the ``user`` commands (``user add``) to ``app``."""
+    app.command("serve")(guarded(serve))
+    users = typer.Typer(
+        name="user", help="The people of the planning service.", no_args_is_help=True
+    )
+    users.command("add")(guarded(user_add))
+    app.add_typer(users, name="user")

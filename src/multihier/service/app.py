@@ -1,0 +1,100 @@
+"""The planning service: :func:`create_app` makes the FastAPI application over a database.
+
+Errors never carry a stack trace: a :class:`~multihier.errors.MultihierError` answers 4xx with
+``{"detail": "<one line>"}`` (and ``problems``, one line each, when there are several: a world
+file's problems, a hierarchy's CVAGraph* violations), anything else 500 with a generic line.
+"""
+
+from __future__ import annotations
+
+import logging
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+
+from multihier import __version__
+from multihier.errors import MultihierError, UnknownSymbolError, WorldFileError
+from multihier.service import store
+from multihier.service.deps import Context
+from multihier.service.errors import InvalidError, ServiceError, UnauthorizedError
+from multihier.service.limits import BodyLimit
+from multihier.service.routes import hierarchies, people, sessions, worlds
+
+log = logging.getLogger("multihier.service")
+
+INTERNAL = "internal error: the request could not be done (it has been logged)"
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split()) or "(no message)"
+
+
+def status_of(error: MultihierError) -> int:
+    """The HTTP status that answers ``error``: the service's own, else 422 (bad input)."""
+    if isinstance(error, ServiceError):
+        return error.status
+    return 422
+
+
+def _problems(error: MultihierError) -> list[str]:
+    if isinstance(error, InvalidError):
+        return list(error.problems)
+    if isinstance(error, WorldFileError):
+        return list(error.problems)
+    if isinstance(error, UnknownSymbolError):
+        return list(error.suggestions)
+    return []
+
+
+async def _multihier_error(_request: Request, error: Exception) -> JSONResponse:
+    assert isinstance(error, MultihierError)
+    body: dict[str, object] = {"detail": _one_line(str(error))}
+    problems = _problems(error)
+    if problems and not isinstance(error, UnknownSymbolError):
+        body["problems"] = problems
+    headers = {"WWW-Authenticate": "Bearer"} if isinstance(error, UnauthorizedError) else None
+    return JSONResponse(body, status_code=status_of(error), headers=headers)
+
+
+async def _validation_error(_request: Request, error: Exception) -> JSONResponse:
+    assert isinstance(error, RequestValidationError)
+    problems = [
+        f"{'.'.join(str(p) for p in e.get('loc', ()))}: {e.get('msg', 'invalid')}"
+        for e in error.errors()
+    ]
+    first = problems[0] if problems else "invalid request"
+    more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+    return JSONResponse({"detail": first + more, "problems": problems}, status_code=422)
+
+
+async def _internal_error(request: Request, error: Exception) -> JSONResponse:
+    log.error("%s %s failed", request.method, request.url.path, exc_info=error)
+    return JSONResponse({"detail": INTERNAL}, status_code=500)
+
+
+def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
+    """The service over the database ``db_url`` (created and migrated to the latest schema
+    version when needed); returns the FastAPI application."""
+    engine = store.make_engine(db_url)
+    store.migrate(engine)
+    app = FastAPI(
+        title="multihier planning service",
+        version=__version__,
+        description=(
+            "Multihierarchical interactive task planning: worlds, people, their communication "
+            "hierarchies, and planning sessions in their words. Authenticate with "
+            "'Authorization: Bearer <token>' (`multihier user add NAME` prints one)."
+        ),
+    )
+    app.state.context = Context(engine)
+    app.add_exception_handler(MultihierError, _multihier_error)
+    app.add_exception_handler(RequestValidationError, _validation_error)
+    app.add_exception_handler(Exception, _internal_error)
+    app.add_middleware(BodyLimit)
+    for module in (worlds, people, hierarchies, sessions):
+        app.include_router(module.router)
+    return app
+
+
+__all__ = ["INTERNAL", "create_app", "status_of"]

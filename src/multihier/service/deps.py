@@ -1,0 +1,73 @@
+"""What the routes depend on, as ``Annotated`` aliases: the service's context and the person
+who asks."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+from typing import Annotated
+
+from fastapi import Depends, Request
+from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
+from sqlalchemy.engine import Engine
+
+from multihier.service import store
+from multihier.service.auth import Person, person_of_token
+from multihier.service.errors import ForbiddenError
+from multihier.service.worldtext import WorldCache
+
+
+class SessionLocks:
+    """One lock per session, so that requests on one session run one after the other."""
+
+    def __init__(self) -> None:
+        self._locks: dict[int, threading.Lock] = {}
+        self._guard = threading.Lock()
+
+    def of(self, session_id: int) -> threading.Lock:
+        """The lock of session ``session_id``."""
+        with self._guard:
+            return self._locks.setdefault(session_id, threading.Lock())
+
+
+@dataclass
+class Context:
+    """The service's explicit context: its database, loaded worlds and session locks."""
+
+    engine: Engine
+    worlds: WorldCache = field(default_factory=WorldCache)
+    locks: SessionLocks = field(default_factory=SessionLocks)
+
+
+_bearer = HTTPBearer(auto_error=False, description="The person's token (multihier user add).")
+
+
+def get_context(request: Request) -> Context:
+    """The context of the app serving ``request``."""
+    context: Context = request.app.state.context
+    return context
+
+
+ContextDep = Annotated[Context, Depends(get_context)]
+
+
+def current_person(
+    context: ContextDep,
+    credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
+) -> Person:
+    """The person whose bearer token the request carries (401 for none)."""
+    with store.transaction(context.engine) as conn:
+        return person_of_token(conn, None if credentials is None else credentials.credentials)
+
+
+PersonDep = Annotated[Person, Depends(current_person)]
+
+
+def current_admin(person: PersonDep) -> Person:
+    """The person, who must be an admin (403 otherwise)."""
+    if not person.admin:
+        raise ForbiddenError(f"only an admin may do this ({person.name!r} is not one)")
+    return person
+
+
+AdminDep = Annotated[Person, Depends(current_admin)]

@@ -1,0 +1,1 @@
+"""One route module per resource: worlds, people, hierarchies, sessions."""

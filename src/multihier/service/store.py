@@ -1,0 +1,201 @@
+"""The service's database: SQLAlchemy Core tables and the migrations that make them.
+
+SQLite (a file, created on first start) is the embedded default; any SQLAlchemy URL works
+(PostgreSQL). The schema is built by :data:`MIGRATIONS`, an ordered list of schema versions:
+at start-up :func:`migrate` applies, in one transaction each, every version above the one the
+``schema_version`` table records, so a database made by an older version opens in a newer one.
+A new version appends a migration and changes the tables below to match what it makes.
+
+On SQLite every transaction is ``BEGIN IMMEDIATE`` (the write lock is taken at the start), so
+two writers never both read and then both write: the second one waits for the first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from datetime import UTC, datetime
+from typing import Any
+
+import sqlalchemy as sa
+from sqlalchemy.engine import Connection, Engine
+from sqlalchemy.pool import StaticPool
+
+DEFAULT_DB = "sqlite:///multihier.db"
+
+#: How long a SQLite connection waits for another's write lock, in seconds.
+SQLITE_BUSY_TIMEOUT = 30.0
+
+metadata = sa.MetaData()
+
+schema_version = sa.Table(
+    "schema_version",
+    metadata,
+    sa.Column("version", sa.Integer, primary_key=True, autoincrement=False),
+    sa.Column("applied", sa.DateTime(timezone=True), nullable=False),
+)
+
+people = sa.Table(
+    "people",
+    metadata,
+    sa.Column("id", sa.Integer, primary_key=True),
+    sa.Column("name", sa.String(200), nullable=False, unique=True),
+    sa.Column("admin", sa.Boolean, nullable=False, default=False),
+    sa.Column("token_hash", sa.String(64), nullable=False, unique=True),
+    sa.Column("created", sa.DateTime(timezone=True), nullable=False),
+)
+
+worlds = sa.Table(
+    "worlds",
+    metadata,
+    sa.Column("id", sa.Integer, primary_key=True),
+    sa.Column("name", sa.String(200), nullable=False, unique=True),
+    sa.Column("text", sa.Text, nullable=False),
+    sa.Column("created_by", sa.Integer, sa.ForeignKey("people.id"), nullable=True),
+    sa.Column("created", sa.DateTime(timezone=True), nullable=False),
+)
+
+hierarchies = sa.Table(
+    "hierarchies",
+    metadata,
+    sa.Column("id", sa.Integer, primary_key=True),
+    sa.Column("owner_id", sa.Integer, sa.ForeignKey("people.id"), nullable=False),
+    sa.Column("world_id", sa.Integer, sa.ForeignKey("worlds.id"), nullable=False),
+    sa.Column("name", sa.String(200), nullable=False),
+    # The hierarchy as a world file writes it (name, kind, owner, ground_labels, levels), JSON.
+    sa.Column("spec", sa.Text, nullable=False),
+    sa.Column("created", sa.DateTime(timezone=True), nullable=False),
+    sa.UniqueConstraint("owner_id", "name"),
+)
+
+sessions = sa.Table(
+    "sessions",
+    metadata,
+    sa.Column("id", sa.Integer, primary_key=True),
+    sa.Column("owner_id", sa.Integer, sa.ForeignKey("people.id"), nullable=False),
+    sa.Column("world_name", sa.String(200), nullable=False),
+    # The world the session plans in, as world file text, copied at the start: a session
+    # does not change when its world or hierarchy is changed or deleted afterwards.
+    sa.Column("world_text", sa.Text, nullable=False),
+    sa.Column("hierarchy_id", sa.Integer, nullable=True),
+    sa.Column("state", sa.Text, nullable=False),
+    sa.Column("steps", sa.Integer, nullable=False),
+    sa.Column("created", sa.DateTime(timezone=True), nullable=False),
+    sa.Column("updated", sa.DateTime(timezone=True), nullable=False),
+)
+
+session_steps = sa.Table(
+    "session_steps",
+    metadata,
+    sa.Column("session_id", sa.Integer, sa.ForeignKey("sessions.id"), primary_key=True),
+    sa.Column("seq", sa.Integer, primary_key=True, autoincrement=False),
+    sa.Column("command", sa.Text, nullable=False),
+    sa.Column("ok", sa.Boolean, nullable=False),
+    sa.Column("reply", sa.Text, nullable=False),
+    sa.Column("created", sa.DateTime(timezone=True), nullable=False),
+)
+
+_V1_TABLES = (schema_version, people, worlds, hierarchies, sessions, session_steps)
+_owner_index = sa.Index("ix_sessions_owner", sessions.c.owner_id)
+_hierarchy_owner_index = sa.Index("ix_hierarchies_owner", hierarchies.c.owner_id)
+
+
+def _v1(conn: Connection) -> None:
+    """Version 1: people, worlds, hierarchies, sessions and their steps (no indexes)."""
+    for table in _V1_TABLES:
+        conn.execute(sa.schema.CreateTable(table))
+
+
+def _v2(conn: Connection) -> None:
+    """Version 2: indexes on the owner of sessions and hierarchies."""
+    _owner_index.create(conn)
+    _hierarchy_owner_index.create(conn)
+
+
+Migration = Callable[[Connection], None]
+
+#: The schema versions, in order: ``MIGRATIONS[k]`` makes version ``k + 1``.
+MIGRATIONS: tuple[Migration, ...] = (_v1, _v2)
+
+#: The schema version this code reads and writes.
+LATEST = len(MIGRATIONS)
+
+
+def now() -> datetime:
+    """The current time, UTC."""
+    return datetime.now(UTC)
+
+
+def make_engine(url: str) -> Engine:
+    """An engine for ``url``; on SQLite, connections usable from any thread, a busy timeout,
+    foreign keys on, and every transaction begun with ``BEGIN IMMEDIATE``."""
+    parsed = sa.make_url(url)
+    if parsed.get_backend_name() != "sqlite":
+        return sa.create_engine(url, pool_pre_ping=True)
+    kwargs: dict[str, Any] = {
+        "connect_args": {"check_same_thread": False, "timeout": SQLITE_BUSY_TIMEOUT}
+    }
+    if parsed.database in (None, "", ":memory:"):
+        kwargs["poolclass"] = StaticPool
+    engine = sa.create_engine(url, **kwargs)
+
+    @sa.event.listens_for(engine, "connect")
+    def _connect(dbapi_conn: Any, _record: Any) -> None:
+        # Let SQLAlchemy, not the driver, begin transactions, so that they can be IMMEDIATE.
+        dbapi_conn.isolation_level = None
+        cursor = dbapi_conn.cursor()
+        cursor.execute("PRAGMA foreign_keys=ON")
+        cursor.close()
+
+    @sa.event.listens_for(engine, "begin")
+    def _begin(conn: Connection) -> None:
+        conn.exec_driver_sql("BEGIN IMMEDIATE")
+
+    return engine
+
+
+def current_version(conn: Connection) -> int:
+    """The schema version of the database (0 for an empty one)."""
+    if not sa.inspect(conn).has_table(schema_version.name):
+        return 0
+    found = conn.execute(sa.select(sa.func.max(schema_version.c.version))).scalar()
+    return int(found or 0)
+
+
+def migrate(engine: Engine, upto: int = LATEST) -> int:
+    """Apply every migration above the database's version up to ``upto``; returns the
+    version the database is at afterwards. Each version is applied in its own transaction."""
+    while True:
+        with engine.begin() as conn:
+            version = current_version(conn)
+            if version >= upto:
+                return version
+            MIGRATIONS[version](conn)
+            conn.execute(sa.insert(schema_version).values(version=version + 1, applied=now()))
+
+
+@contextmanager
+def transaction(engine: Engine) -> Iterator[Connection]:
+    """A connection in one transaction, committed when the block ends, rolled back when it
+    raises."""
+    with engine.begin() as conn:
+        yield conn
+
+
+__all__ = [
+    "DEFAULT_DB",
+    "LATEST",
+    "MIGRATIONS",
+    "current_version",
+    "hierarchies",
+    "make_engine",
+    "metadata",
+    "migrate",
+    "now",
+    "people",
+    "schema_version",
+    "session_steps",
+    "sessions",
+    "transaction",
+    "worlds",
+]
