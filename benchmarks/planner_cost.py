@@ -4,6 +4,8 @@
    trivial 3-place fixture ``tests/pddl/trivial`` ``--repeat`` times after one warm-up call;
    the table gives the wall time of a call (min, median, max) as ``PlannerResult.seconds``,
    and the median CPU time of the call with its child processes (less sensitive to load).
+   ``fast-downward`` translates such a small task in process; ``fast-downward (driver)`` is
+   the same planner through Fast Downward's driver (``inprocess_limit=0``), as larger tasks go.
 2. Fast Downward searches: ``lazy_greedy([ff()], preferred=[ff()])`` against ``lama-first``
    on generated indoor buildings (rooms in a grid joined by doors, some closed, the goal
    room behind a locked door whose key is in a box far away; typed STRIPS with negative
@@ -117,7 +119,8 @@ def fixed_costs(repeat: int, timeout: float) -> list[dict[str, Any]]:
     problem = (TRIVIAL / "problem.pddl").read_text(encoding="utf-8")
     rows: list[dict[str, Any]] = []
     candidates: list[tuple[str, Planner | None]] = [(n, None) for n in planner_names()]
-    candidates.insert(1, ("fast-downward lama-first", FastDownwardPlanner("lama-first")))
+    candidates.insert(1, ("fast-downward (driver)", FastDownwardPlanner(inprocess_limit=0)))
+    candidates.insert(2, ("fast-downward lama-first", FastDownwardPlanner("lama-first")))
     candidates += [(n, None) for n in EXTRA_ENGINES]
     for label, given in candidates:
         start = time.perf_counter()

@@ -10,6 +10,7 @@ validation. Every plan is replayed on the full problem (:meth:`PddlTask.replay`)
 
 Prints a table per problem and a summary per domain (median ratio flat / HPWA, plans no longer
 than lama-first's) and writes everything as JSON (``--json``, default out/taskography.json).
+``--flat-from REPORT.json`` reuses the flat runs of an earlier report and runs HPWA only.
 
     .venv/bin/python benchmarks/taskography.py --per-domain 5 --cap 120
 """
@@ -140,7 +141,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--cap", type=float, default=120.0, help="seconds per run")
     parser.add_argument("--domains", nargs="*", default=list(DOMAINS))
     parser.add_argument("--json", type=Path, default=ROOT / "out" / "taskography.json")
+    parser.add_argument(
+        "--flat-from",
+        type=Path,
+        default=None,
+        help="reuse the flat runs of this earlier JSON report (HPWA is run again)",
+    )
     args = parser.parse_args(argv)
+    earlier: dict[str, dict[str, Any]] = {}
+    if args.flat_from is not None:
+        old = json.loads(args.flat_from.read_text(encoding="utf-8"))
+        for part in old["domains"].values():
+            for past in part["rows"]:
+                earlier[past["problem"]] = past
     report: dict[str, Any] = {
         "machine": {"python": platform.python_version(), "cpus": _cpus()},
         "cap_seconds": args.cap,
@@ -156,10 +169,16 @@ def main(argv: list[str] | None = None) -> int:
         rows: list[dict[str, Any]] = []
         for path in problems(folder, None if args.all else args.per_domain):
             problem = path.read_text(encoding="utf-8")
+            key = f"{name}/{path.name}"
+            if key in earlier:
+                lama, default = earlier[key]["lama"], earlier[key]["default"]
+            else:
+                lama = flat_run("lama-first", domain, problem, args.cap)
+                default = flat_run(DEFAULT_SEARCH, domain, problem, args.cap)
             row: dict[str, Any] = {
-                "problem": f"{name}/{path.name}",
-                "lama": flat_run("lama-first", domain, problem, args.cap),
-                "default": flat_run(DEFAULT_SEARCH, domain, problem, args.cap),
+                "problem": key,
+                "lama": lama,
+                "default": default,
                 "hpwa": hpwa_run(domain, problem, args.cap),
             }
             rows.append(row)

@@ -32,13 +32,13 @@ from multihier.planning.planners import (
     PlannerResult,
     PlannerStatus,
     PyperplanPlanner,
+    fd_inprocess,
     get_planner,
     planner_names,
     register_planner,
     unregister_planner,
 )
 from multihier.planning.planners.deadline import Failed, Finished, Stopped, run_with_deadline
-from multihier.planning.planners import fd_inprocess
 from multihier.planning.planners.fast_downward import exit_status, find_driver, parse_sas_plan
 from multihier.planning.planners.process import run_process_group
 from multihier.planning.planners.pyperplan_search import strips_for_pyperplan

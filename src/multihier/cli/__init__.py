@@ -1,4 +1,4 @@
-"""The command line: ``multihier`` with examples, check, translations, pddl, plan, generate,
+"""The command line: ``multihier`` with examples, check, translations, pddl, plan, solve, generate,
 build-hierarchy, talk, session and demo.
 
 The console script ``multihier`` runs :data:`app`. Every command runs inside
@@ -16,6 +16,7 @@ from multihier import __version__
 from multihier.cli.build import build_hierarchy, generate
 from multihier.cli.common import guarded
 from multihier.cli.planning import pddl, plan
+from multihier.cli.solve import solve
 from multihier.cli.talk import register as register_talk
 from multihier.cli.translations import translations
 from multihier.cli.world import check, examples
@@ -28,7 +29,7 @@ app = typer.Typer(
     pretty_exceptions_show_locals=False,
 )
 
-for command in (examples, check, translations, pddl, plan, generate, build_hierarchy):
+for command in (examples, check, translations, pddl, plan, solve, generate, build_hierarchy):
     app.command()(guarded(command))
 register_talk(app)
 

@@ -55,7 +55,8 @@ TRANSLATE_INPUT_ERROR = 31
 SAS_FILE = "output.sas"
 PLAN_FILE = "sas_plan"
 
-_LOCK = threading.Lock()
+_LOCK = threading.Lock()  # held while the translator runs
+_IMPORT_LOCK = threading.Lock()
 _TRANSLATORS: dict[Path, _Translator] = {}
 
 
@@ -116,7 +117,7 @@ def load_translator(bin_folder: Path) -> _Translator:
     installed as the package ``fast-downward.translate``), that one is used. Raises
     ImportError when the translator cannot be imported.
     """
-    with _LOCK:
+    with _IMPORT_LOCK:
         known = _TRANSLATORS.get(bin_folder)
         if known is not None:
             return known
