@@ -3,8 +3,10 @@
 Every planner takes PDDL text (a domain and a problem) and a timeout, and returns a
 :class:`PlannerResult` with a :class:`PlannerStatus`. Planners are found by name:
 
-- ``fast-downward`` (default): the Fast Downward of ``up-fast-downward``, run directly as a
-  process on PDDL files (:mod:`.fast_downward`);
+- ``fast-downward`` (default): the Fast Downward of ``up-fast-downward``, called directly: a
+  small task is translated in this process and only the search binary is started
+  (:mod:`.fd_inprocess`); a large one goes through FD's driver as a killable process group
+  (:mod:`.fast_downward`);
 - ``pyperplan``: pyperplan in process, action costs ignored (:mod:`.pyperplan_search`);
 - ``enhsp`` and ``up:<engine>``: unified-planning one-shot engines, small problems only
   (:mod:`.unified`).
