@@ -13,6 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from multihier.cli import app
+from multihier.planning.planners import planner_names
 
 runner = CliRunner()
 
@@ -37,18 +38,25 @@ def _validate(folder: Path, steps: list[str]) -> bool:
     return bool(result.status is ValidationResultStatus.VALID)
 
 
+PLANNERS = ["fast-downward", "pyperplan", pytest.param("enhsp", marks=pytest.mark.slow)]
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
 @pytest.mark.parametrize(
     ("example", "goal", "person_step"),
     [("wheelchair", "Desk", "unlock"), ("office", "Sam's Office", None)],
 )
 def test_flat_plan_validates_on_the_exported_problem(
-    tmp_path: Path, example: str, goal: str, person_step: str | None
+    tmp_path: Path, example: str, goal: str, person_step: str | None, planner: str
 ) -> None:
+    if planner not in planner_names():
+        pytest.skip(f"planner {planner!r} is not registered")
     exported = runner.invoke(
         app, ["pddl", "--example", example, "--goal", goal, "--out", str(tmp_path)]
     )
     assert exported.exit_code == 0, exported.output
-    planned = runner.invoke(app, ["plan", "--example", example, "--goal", goal, "--flat", "--json"])
+    args = ["plan", "--example", example, "--goal", goal, "--flat", "--planner", planner]
+    planned = runner.invoke(app, [*args, "--json"])
     assert planned.exit_code == 0, planned.output
     data = json.loads(planned.stdout)
     assert data["status"] == "solved"
