@@ -67,6 +67,7 @@ from multihier.planning.construct import (
 from multihier.planning.domain import resolve_domain
 from multihier.planning.hpwa import HPWAResult, flat_plan, hpwa
 from multihier.planning.planners import Planner, get_planner
+from multihier.planning.region import RegionCache
 from multihier.world.generate import generate_building, sample_tasks
 from multihier.world.world import World
 
@@ -88,7 +89,8 @@ class BenchError(MultihierError):
 class BenchConfig:
     """What to run: building sizes (places), tasks per size, the embedded planner, the size
     above which flat planning is skipped, the timeout of one run (s), the seed of the buildings
-    and tasks, and whether the Python heap is traced (``tracemalloc``)."""
+    and tasks, whether the Python heap is traced (``tracemalloc``) and whether runs start
+    cold."""
 
     sizes: tuple[int, ...] = DEFAULT_SIZES
     tasks: int = 5
@@ -97,6 +99,9 @@ class BenchConfig:
     timeout: float = 120.0
     seed: int = 0
     memory: bool = True
+    cold: bool = False
+    """Give each run a fresh region cache (:class:`~multihier.planning.region.RegionCache`):
+    every task pays what the default cache otherwise keeps between the tasks of a world."""
 
 
 @dataclass(frozen=True)
@@ -304,10 +309,12 @@ def _timed_and_traced(
 ) -> RunMeasure:
     """A run timed in this process without tracemalloc and, when ``config.memory``, the
     Python peak of a second, traced run of the same task in a forked process."""
-    timed = measure_run(world, goal, mode, planner, config.timeout)
+    timed = measure_run(world, goal, mode, planner, config.timeout, cold=config.cold)
     if not config.memory:
         return timed
-    traced = measure_run(world, goal, mode, planner, config.timeout, memory=True, fork=True)
+    traced = measure_run(
+        world, goal, mode, planner, config.timeout, memory=True, fork=True, cold=config.cold
+    )
     return dataclasses.replace(timed, python_peak_bytes=traced.python_peak_bytes)
 
 
@@ -368,19 +375,22 @@ def measure_run(
     *,
     memory: bool = False,
     fork: bool = False,
+    cold: bool = False,
 ) -> RunMeasure:
     """Plan ``goal`` in ``world`` by ``mode`` (``"hpwa"`` or ``"flat"``); returns its
     :class:`RunMeasure`. ``memory`` traces the Python heap; ``fork`` runs it in a forked
     process (killed, status ``killed``, should it outlive ``timeout`` by
-    :data:`GRACE_SECONDS`), so that the heap traced is this run's alone."""
+    :data:`GRACE_SECONDS`), so that the heap traced is this run's alone; ``cold`` gives it a
+    fresh region cache."""
     if mode not in ("hpwa", "flat"):
         raise BenchError(f"bench: unknown mode {mode!r} (hpwa or flat)")
     start = time.perf_counter()
     data: dict[str, Any] | None
     if fork:
-        data, ended = _forked(world, goal, mode, planner, timeout, memory=memory)
+        data, ended = _forked(world, goal, mode, planner, timeout, memory=memory, cold=cold)
     else:
-        data, ended = _run_once(world, goal, mode, planner, timeout, memory=memory), None
+        data = _run_once(world, goal, mode, planner, timeout, memory=memory, cold=cold)
+        ended = None
     if data is None or "error" in data:
         message = data["error"] if data else f"the run's process ended (code {ended})"
         status = "error" if data else "killed"
@@ -393,14 +403,21 @@ def measure_run(
 
 
 def _forked(
-    world: World, goal: str, mode: str, planner: Planner, timeout: float, *, memory: bool
+    world: World,
+    goal: str,
+    mode: str,
+    planner: Planner,
+    timeout: float,
+    *,
+    memory: bool,
+    cold: bool,
 ) -> tuple[dict[str, Any] | None, int | None]:
     ctx = multiprocessing.get_context("fork")
     receive, send = ctx.Pipe(duplex=False)
     process = ctx.Process(
         target=_worker,
         args=(send, world, goal, mode, planner, timeout),
-        kwargs={"memory": memory},
+        kwargs={"memory": memory, "cold": cold},
         daemon=True,
     )
     process.start()
@@ -419,15 +436,22 @@ def _forked(
     return data, process.exitcode
 
 
-def _worker(send: Connection, *args: Any, memory: bool) -> None:
+def _worker(send: Connection, *args: Any, memory: bool, cold: bool) -> None:
     try:
-        send.send(_run_once(*args, memory=memory))
+        send.send(_run_once(*args, memory=memory, cold=cold))
     finally:
         send.close()
 
 
 def _run_once(
-    world: World, goal: str, mode: str, planner: Planner, timeout: float, *, memory: bool
+    world: World,
+    goal: str,
+    mode: str,
+    planner: Planner,
+    timeout: float,
+    *,
+    memory: bool,
+    cold: bool,
 ) -> dict[str, Any]:
     """One run in this process: its figures as a dict, or ``{"error": ...}``."""
     try:
@@ -435,10 +459,11 @@ def _run_once(
             tracemalloc.start()
         with _ChildMemory() as children:
             start = time.perf_counter()
+            cache = RegionCache() if cold else None
             if mode == "hpwa":
-                result = hpwa(world, goal, planner=planner, timeout=timeout)
+                result = hpwa(world, goal, planner=planner, timeout=timeout, cache=cache)
             else:
-                result = flat_plan(world, goal, planner=planner, timeout=timeout)
+                result = flat_plan(world, goal, planner=planner, timeout=timeout, cache=cache)
             seconds = time.perf_counter() - start
         peak = tracemalloc.get_traced_memory()[1] if memory else None
         return _row(result, seconds, peak, children.peak)

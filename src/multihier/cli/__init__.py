@@ -1,5 +1,5 @@
 """The command line: ``multihier`` with examples, check, translations, pddl, plan, solve, generate,
-build-hierarchy, talk, session and demo.
+build-hierarchy, bench, talk, session, demo, serve and user.
 
 The console script ``multihier`` runs :data:`app`. Every command runs inside
 :func:`multihier.cli.common.guarded`, so an error is one line on stderr and an exit code
@@ -16,6 +16,7 @@ from multihier import __version__
 from multihier.cli.build import build_hierarchy, generate
 from multihier.cli.common import guarded
 from multihier.cli.planning import pddl, plan
+from multihier.cli.serve import register as register_serve
 from multihier.cli.solve import solve
 from multihier.cli.talk import register as register_talk
 from multihier.cli.translations import translations
@@ -32,6 +33,7 @@ app = typer.Typer(
 for command in (examples, check, translations, pddl, plan, solve, generate, build_hierarchy):
     app.command()(guarded(command))
 register_talk(app)
+register_serve(app)
 
 
 def _print_version(value: bool) -> None:

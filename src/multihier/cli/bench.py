@@ -65,6 +65,9 @@ def bench(
         bool,
         typer.Option("--memory/--no-memory", help="Trace the Python heap (tracemalloc)."),
     ] = True,
+    cold: Annotated[
+        bool, typer.Option("--cold", help="A fresh region cache for every run.")
+    ] = False,
     tune: Annotated[
         bool, typer.Option("--tune", help="Also tune the planning hierarchy on sample tasks.")
     ] = False,
@@ -82,6 +85,7 @@ def bench(
         timeout=timeout,
         seed=seed,
         memory=memory,
+        cold=cold,
     )
     console = stdout_console()
     total = bench_steps(config) + (len(DEFAULT_CANDIDATES) * tune_tasks if tune else 0)
