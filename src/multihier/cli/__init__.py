@@ -13,6 +13,7 @@ from typing import Annotated
 import typer
 
 from multihier import __version__
+from multihier.cli.bench import bench
 from multihier.cli.build import build_hierarchy, generate
 from multihier.cli.common import guarded
 from multihier.cli.planning import pddl, plan
@@ -30,7 +31,17 @@ app = typer.Typer(
     pretty_exceptions_show_locals=False,
 )
 
-for command in (examples, check, translations, pddl, plan, solve, generate, build_hierarchy):
+for command in (
+    examples,
+    check,
+    translations,
+    pddl,
+    plan,
+    solve,
+    generate,
+    build_hierarchy,
+    bench,
+):
     app.command()(guarded(command))
 register_talk(app)
 register_serve(app)
