@@ -272,3 +272,10 @@ def test_translations_show_both_worlds_and_fig7() -> None:
     assert "N/A" in out
     assert "Room 9" in out
     assert "d9" in out
+
+
+def test_serve_default_store_is_the_services() -> None:
+    from multihier.cli.serve import DEFAULT_DB
+    from multihier.service.store import DEFAULT_DB as SERVICE_DEFAULT
+
+    assert DEFAULT_DB == SERVICE_DEFAULT

@@ -56,7 +56,7 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
-import psutil  # type: ignore[import-untyped]  # no stubs installed
+import psutil
 
 from multihier.errors import MultihierError
 from multihier.planning.construct import (

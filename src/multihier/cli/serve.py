@@ -7,8 +7,10 @@ from typing import Annotated
 import typer
 
 from multihier.cli.common import guarded
-from multihier.service import store
-from multihier.service.auth import add_person
+
+#: The embedded default store (``multihier.service.store.DEFAULT_DB``; the service itself, with
+#: FastAPI and SQLAlchemy, is imported only by the commands that use it).
+DEFAULT_DB = "sqlite:///multihier.db"
 
 DbOption = Annotated[
     str,
@@ -21,7 +23,7 @@ DbOption = Annotated[
 
 
 def serve(
-    db: DbOption = store.DEFAULT_DB,
+    db: DbOption = DEFAULT_DB,
     host: Annotated[str, typer.Option("--host", help="The address to listen on.")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="The port to listen on.")] = 8000,
 ) -> None:
@@ -36,9 +38,12 @@ def serve(
 def user_add(
     name: Annotated[str, typer.Argument(help="The person's name.")],
     admin: Annotated[bool, typer.Option("--admin", help="May manage worlds and people.")] = False,
-    db: DbOption = store.DEFAULT_DB,
+    db: DbOption = DEFAULT_DB,
 ) -> None:
     """Make a person of the service and print their token (shown only this once)."""
+    from multihier.service import store
+    from multihier.service.auth import add_person
+
     engine = store.make_engine(db)
     try:
         store.migrate(engine)
