@@ -221,3 +221,14 @@ def test_completion_labels(user: Vocabulary) -> None:
 def test_the_article_is_forgiven(employee: Vocabulary) -> None:
     assert employee.resolve("the Hall").symbol == "hall"
     assert employee.resolve(parse_command("please go to the Hall").words[0]).symbol == "hall"
+
+
+def test_an_unknown_command_word_suggests_only_close_words() -> None:
+    with pytest.raises(CommandError) as close:
+        parse_command("fnish")  # never guessed: finishing is not undone
+    assert "did you mean 'finish'" in str(close.value)
+    with pytest.raises(CommandError) as far:
+        parse_command("frobnicate")
+    assert "did you mean" not in str(far.value)
+    assert "the commands are" in str(far.value)
+    assert "another" in str(far.value)

@@ -177,7 +177,10 @@ def _verb(words: list[str]) -> tuple[Verb, int, str]:
     guessable = len(first) >= 4 and bool(best) and SYNONYMS[best[0]] is not Verb.FINISH
     if guessable and (len(best) == 1 or SYNONYMS[best[0]] is SYNONYMS[best[1]]):
         return SYNONYMS[best[0]], 1, f"read {first!r} as {best[0]!r}"
-    suggestions = list(dict.fromkeys(SYNONYMS[c].value for c in close)) or [v.value for v in Verb]
+    suggestions = list(dict.fromkeys(SYNONYMS[c].value for c in close))
+    if not suggestions:
+        words_ = ", ".join(v.value for v in Verb)
+        raise CommandError(f"unknown command {first!r}: the commands are {words_} ('help')")
     hint = ", ".join(repr(s) for s in suggestions)
     raise CommandError(f"unknown command {first!r} (did you mean {hint}?)", suggestions)
 
