@@ -1,9 +1,12 @@
 """The ``bench`` command: the benchmark of Fig. 3, flat planning against HPWA.
 
 ``multihier bench [--sizes 1000,3000,10000,30000,100000] [--tasks 5] [--planner NAME]
-[--flat-limit 10000] [--timeout 120] [--seed 0] [--out out/bench] [--tune]`` runs
-:func:`multihier.bench.run_bench` with a progress bar, writes ``bench.json`` and ``fig3.png``
-into the ``--out`` folder and prints one line per size.
+[--flat-limit 10000] [--timeout 120] [--seed 0] [--out out/bench] [--tune]
+[--taskography DIR [--taskography-per-domain 5]]`` runs :func:`multihier.bench.run_bench` with
+a progress bar, writes ``bench.json`` and ``fig3.png`` into the ``--out`` folder and prints one
+line per size. With ``--taskography`` it also plans a sample of the Taskography problems under
+``DIR`` flat and by HPWA (:mod:`multihier.bench_taskography`, ``--timeout`` seconds per run),
+prints a table of them and writes ``taskography.json`` next to ``bench.json``.
 """
 
 from __future__ import annotations
@@ -20,11 +23,24 @@ from multihier.bench import (
     BenchConfig,
     BenchResult,
     bench_steps,
+    machine_info,
     plot_results,
     run_bench,
     run_tuning,
     write_json,
 )
+from multihier.bench_taskography import (
+    DEFAULT_PER_DOMAIN,
+    DomainSample,
+    TaskographyResult,
+    domain_line,
+    run_taskography,
+    sample_domains,
+    table_header,
+    table_row,
+    total_line,
+)
+from multihier.bench_taskography import write_json as write_taskography_json
 from multihier.cli.common import CommandLineError, stdout_console
 from multihier.planning.construct import DEFAULT_CANDIDATES
 from multihier.planning.planners import DEFAULT_PLANNER
@@ -75,6 +91,19 @@ def bench(
         int, typer.Option("--tune-places", help="Places of the building tuned on.")
     ] = 10000,
     tune_tasks: Annotated[int, typer.Option("--tune-tasks", help="Sample tasks.", min=1)] = 3,
+    taskography: Annotated[
+        Path | None,
+        typer.Option(
+            "--taskography",
+            metavar="DIR",
+            help="Also plan Taskography problems (one folder per domain) flat and by HPWA.",
+            show_default=False,
+        ),
+    ] = None,
+    taskography_per_domain: Annotated[
+        int,
+        typer.Option("--taskography-per-domain", help="Taskography problems per domain.", min=1),
+    ] = DEFAULT_PER_DOMAIN,
 ) -> None:
     """Benchmark flat planning against HPWA on generated buildings (Fig. 3)."""
     config = BenchConfig(
@@ -88,7 +117,11 @@ def bench(
         cold=cold,
     )
     console = stdout_console()
+    samples: tuple[DomainSample, ...] = ()
+    if taskography is not None:
+        samples = sample_domains(taskography, taskography_per_domain)
     total = bench_steps(config) + (len(DEFAULT_CANDIDATES) * tune_tasks if tune else 0)
+    total += sum(len(s.problems) for s in samples)
     columns = (
         TextColumn("{task.description}"),
         BarColumn(),
@@ -112,10 +145,20 @@ def bench(
                 result.config, result.machine, result.started, result.sizes, tuning,
                 result.seconds + tuning.seconds,
             )  # fmt: skip
+        tasko: TaskographyResult | None = None
+        if samples:
+            tasko = run_taskography(
+                samples, timeout, progress=lambda row: step(table_row(row)),
+                machine=machine_info(),
+            )  # fmt: skip
     write_json(result, out / "bench.json")
     plot_results(result, out / "fig3.png")
     _print_summary(console, result)
     console.print(f"wrote {out / 'bench.json'} and {out / 'fig3.png'}", highlight=False)
+    if tasko is not None:
+        write_taskography_json(tasko, out / "taskography.json")
+        _print_taskography(console, tasko)
+        console.print(f"wrote {out / 'taskography.json'}", highlight=False)
 
 
 def _cell(value: float | None, fmt: str) -> str:
@@ -147,3 +190,13 @@ def _print_summary(console: Console, result: BenchResult) -> None:
             f"{_cell(t.gain, '.2f')}x over (8, 8)",
             highlight=False,
         )
+
+
+def _print_taskography(console: Console, result: TaskographyResult) -> None:
+    console.print(f"Taskography, {result.cap_seconds:g} s per run", highlight=False, soft_wrap=True)
+    console.print(table_header(), highlight=False, soft_wrap=True)
+    for domain in result.domains:
+        for row in domain.rows:
+            console.print(table_row(row), highlight=False, soft_wrap=True)
+        console.print(domain_line(domain), highlight=False, soft_wrap=True)
+    console.print(total_line(result.summary), highlight=False, soft_wrap=True)
