@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field
 
 import pytest
 
@@ -31,32 +30,7 @@ from multihier.planning.schema import (
     plan_down_schema,
     schema_up,
 )
-
-# The indoor domain's operators and the predicates of their pre ∪ post conditions.
-OPERATORS: dict[str, frozenset[str]] = {
-    "go": frozenset({"robot-at", "nav", "closed"}),
-    "open": frozenset({"robot-at", "nav", "closed", "locked"}),
-    "unlock": frozenset({"robot-at", "nav", "locked", "closed", "holding", "opens"}),
-    "take": frozenset({"robot-at", "at", "in", "holding"}),
-    "ask": frozenset({"robot-at", "at", "holds", "holding"}),
-}
-
-
-@dataclass(frozen=True)
-class GraphStateAbstraction:
-    """κ = ν, κ⁻¹ = ν⁻¹ of a graph abstraction; τ the identity except on ``undefined``."""
-
-    abstraction: Abstraction
-    undefined: frozenset[str] = field(default_factory=frozenset)
-
-    def kappa(self, param: str) -> str | None:
-        return self.abstraction.supervertex(param)
-
-    def kappa_inverse(self, param: str) -> frozenset[str]:
-        return self.abstraction.subvertices(param)
-
-    def tau(self, predicate: str) -> str | None:
-        return None if predicate in self.undefined else predicate
+from state_abstractions import OPERATORS, GraphStateAbstraction
 
 
 def act(text: str) -> Action:

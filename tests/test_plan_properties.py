@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from multihier.model import Abstraction, AnnotatedGraph, Edge, Vertex
+from multihier.model import Abstraction, AnnotatedGraph
 from multihier.planning.plan import (
     Action,
     Plan,
@@ -27,58 +26,15 @@ from multihier.planning.schema import (
     plan_down_schema,
     schema_up,
 )
-
-OPERATORS: dict[str, frozenset[str]] = {
-    "go": frozenset({"robot-at", "nav", "closed"}),
-    "open": frozenset({"robot-at", "nav", "closed", "locked"}),
-    "take": frozenset({"robot-at", "at", "in", "holding"}),
-    "ask": frozenset({"robot-at", "at", "holds", "holding"}),
-}
-ARITY = {"go": 2, "open": 2, "take": 3, "ask": 3}
-
-
-@dataclass(frozen=True)
-class GraphStateAbstraction:
-    """κ = ν, κ⁻¹ = ν⁻¹ of a graph abstraction; τ the identity except on ``undefined``."""
-
-    abstraction: Abstraction
-    undefined: frozenset[str] = field(default_factory=frozenset)
-
-    def kappa(self, param: str) -> str | None:
-        return self.abstraction.supervertex(param)
-
-    def kappa_inverse(self, param: str) -> frozenset[str]:
-        return self.abstraction.subvertices(param)
-
-    def tau(self, predicate: str) -> str | None:
-        return None if predicate in self.undefined else predicate
-
+from state_abstractions import ARITY, OPERATORS, GraphStateAbstraction
+from strategies import graphs, grouping_abstractions
 
 # -- strategies ------------------------------------------------------------------------------------
 
 
 @st.composite
-def graphs(draw: st.DrawFn, prefix: str = "v") -> AnnotatedGraph:
-    n = draw(st.integers(1, 7))
-    ids = [f"{prefix}{i}" for i in range(n)]
-    pairs = [(a, b) for a in ids for b in ids if a != b]
-    chosen = draw(st.lists(st.sampled_from(pairs), unique=True)) if pairs else []
-    return AnnotatedGraph([Vertex(v) for v in ids], [Edge(f"{a}-{b}", a, b) for a, b in chosen])
-
-
-@st.composite
-def groupings(draw: st.DrawFn, lower: AnnotatedGraph, prefix: str = "g") -> Abstraction:
-    """A complete, covered abstraction of ``lower``: its vertices cut into non-empty groups."""
-    order = draw(st.permutations(sorted(lower.vertices)))
-    cuts = sorted(draw(st.sets(st.integers(1, len(order) - 1))) if len(order) > 1 else set())
-    bounds = [0, *cuts, len(order)]
-    groups = {f"{prefix}{k}": order[bounds[k] : bounds[k + 1]] for k in range(len(bounds) - 1)}
-    return Abstraction.from_grouping(lower, groups)
-
-
-@st.composite
 def abstractions(draw: st.DrawFn) -> Abstraction:
-    return draw(groupings(draw(graphs())))
+    return draw(grouping_abstractions(draw(graphs(max_vertices=7))))
 
 
 def actions_over(symbols: list[str]) -> st.SearchStrategy[Action]:
@@ -123,7 +79,7 @@ def schemas(draw: st.DrawFn) -> PlanSchema:
 def two_level_plans(draw: st.DrawFn) -> tuple[tuple[Abstraction, Abstraction], Plan]:
     """Two abstractions in a row and a random plan over the symbols of the top level."""
     a1 = draw(abstractions())
-    a2 = draw(groupings(a1.upper, "t"))
+    a2 = draw(grouping_abstractions(a1.upper, prefix="t."))
     return (a1, a2), draw(plans_over(sorted(a2.upper.vertices)))
 
 
@@ -341,7 +297,7 @@ def test_action_up_is_undefined_when_tau_is_undefined_on_one_predicate(
 
 
 @settings(deadline=None)
-@given(graphs(), st.data())
+@given(graphs(max_vertices=7), st.data())
 def test_action_up_is_undefined_exactly_where_kappa_is(
     g: AnnotatedGraph, data: st.DataObject
 ) -> None:

@@ -164,7 +164,7 @@ def translations() -> None:
     )
     for world in (office, wheelchair):
         console.rule()
-        print_summary(world, world.model.check(), console)
+        print_summary(world, (), console)  # loaded, hence in CVAGraph*
     console.rule(Text("office: the planner's symbols in the employee's words"))
     print_office_translations(office, console)
     console.rule(Text("wheelchair: the user's Room 9 in the planner's symbols"))

@@ -10,7 +10,6 @@ from rich.table import Table
 from rich.text import Text
 
 from multihier.cli.common import (
-    EXIT_ERROR,
     ExampleOption,
     WorldArgument,
     resolve_world,
@@ -48,15 +47,13 @@ def check(
     example: ExampleOption = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Load a world, print its levels, verify it is in CVAGraph*."""
+    """Load a world, print its levels, verify it is in CVAGraph*.
+
+    The loader checks CVAGraph* and refuses a world outside it (every violation on its own
+    line, exit 2), so a world that loads is in CVAGraph* and is not checked a second time.
+    """
     loaded = resolve_world(world, example)
-    violations = loaded.model.check()
     if as_json:
-        typer.echo(json.dumps(summary_data(loaded, violations), indent=2, ensure_ascii=False))
+        typer.echo(json.dumps(summary_data(loaded, ()), indent=2, ensure_ascii=False))
     else:
-        print_summary(loaded, violations, stdout_console())
-    if violations:
-        where = loaded.source if loaded.source is not None else loaded.name
-        for v in violations:
-            typer.echo(f"error: {where}: CVAGraph*: {v}", err=True)
-        raise typer.Exit(EXIT_ERROR)
+        print_summary(loaded, (), stdout_console())
