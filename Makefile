@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint pytest quick clean
+.PHONY: demo test lint pytest quick clean browser
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -20,7 +20,14 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check src tests benchmarks scripts
 	$(BIN)/mypy
 
-pytest: $(STAMP)
+# The browser test drives Debian's chromium (never a browser downloaded by a test tool).
+# Installed here when missing and the machine allows it; otherwise that one test is skipped
+# and says how to install it.
+CHROMIUM ?= /usr/bin/chromium
+browser:
+	@test -x $(CHROMIUM) || scripts/install-chromium.sh
+
+pytest: $(STAMP) browser
 	$(BIN)/pytest
 
 # The whole suite: lint, type checks, then every test (slow ones included).
