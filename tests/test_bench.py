@@ -16,6 +16,7 @@ from typer.testing import CliRunner
 
 from multihier.bench import (
     BenchConfig,
+    BenchResult,
     LevelMeasure,
     RunMeasure,
     SizeMeasure,
@@ -26,6 +27,7 @@ from multihier.bench import (
     plot_results,
     read_json,
     run_bench,
+    summarise,
     write_json,
 )
 from multihier.cli.bench import bench, parse_sizes
@@ -124,3 +126,42 @@ def test_bench_command_writes_json_and_png(tmp_path: Path) -> None:
     assert data["sizes"][0]["tasks"][0]["flat"]["status"] == "solved"
     assert (out / "fig3.png").read_bytes().startswith(PNG_MAGIC)
     assert "wrote" in result.output
+
+
+def _run(seconds: float, cost: float | None, *, success: bool = True) -> RunMeasure:
+    level = LevelMeasure(1, 4, 10, seconds / 2, 1, ())
+    status = "solved" if success else "unsolvable"
+    return RunMeasure(
+        status, success, seconds, seconds / 2, seconds / 2, None, 1000, cost, 3, success,
+        False, "", (level,),
+    )  # fmt: skip
+
+
+def test_summaries_and_json_round_trip_without_planning(tmp_path: Path) -> None:
+    tasks = [
+        TaskMeasure("g1", False, 10.0, _run(1.0, 12.0), _run(4.0, 10.0), False),
+        TaskMeasure("g2", True, None, _run(3.0, 20.0), _run(3.0, None, success=False), False),
+        TaskMeasure("g3", False, 5.0, _run(2.0, 5.0), _run(8.0, 5.0), False),
+    ]
+    summary = summarise(tasks)
+    assert summary.hpwa_solved == 3
+    assert summary.flat_solved == 2
+    assert summary.hpwa_median_seconds == 2.0
+    assert summary.median_flat_over_hpwa == 4.0  # g1 and g3 both solved: 4 and 4
+    assert summary.median_hpwa_cost_over_optimal == pytest.approx(1.1)  # 1.2 and 1.0
+    assert summary.median_flat_cost_over_optimal == 1.0
+    assert summary.tasks_with_optimal == 2
+    size = SizeMeasure(100, 120, 300, (120, 20, 3), 0.1, 0.2, False, None, tuple(tasks), summary)
+    result = BenchResult(BenchConfig(sizes=(100,), tasks=3), {"cores": 2}, "now", (size,))
+    write_json(result, tmp_path / "out" / "bench.json")
+    assert read_json(tmp_path / "out" / "bench.json") == result
+    assert summarise([tasks[1]]).median_flat_over_hpwa is None
+
+
+def test_the_old_import_paths_still_work() -> None:
+    from multihier import bench as package
+    from multihier.bench.results import BenchError
+
+    assert all(hasattr(package, name) for name in package.__all__)
+    assert package.BenchError is BenchError
+    assert package.measure_run.__module__ == "multihier.bench.measure"

@@ -1,4 +1,5 @@
-"""The automatic planning hierarchy (planning/construct.py): CVAGraph*, bounds, types, order."""
+"""The automatic planning hierarchy (planning/construct.py, ground_units.py, clustering.py,
+tuning.py): CVAGraph*, bounds, types, order."""
 
 from __future__ import annotations
 
@@ -12,11 +13,16 @@ from hypothesis import strategies as st
 
 from multihier.errors import HierarchyError
 from multihier.model import AnnotatedGraph, Edge, Hierarchy, MultiAHGraph, Vertex
+from multihier.planning.clustering import cluster, project
 from multihier.planning.construct import (
+    DOOR_TYPES,
+    NAV_TYPES,
+    OBJECT_EDGE_TYPES,
     build_planning_hierarchy,
-    tune_planning_hierarchy,
     with_planning_hierarchy,
 )
+from multihier.planning.ground_units import IndexedGround, level_one_units
+from multihier.planning.tuning import tune_planning_hierarchy
 from multihier.world import World, list_examples, load_example
 from multihier.world.generate import generate_building
 from strategies import PROPERTY, graphs
@@ -286,6 +292,41 @@ def test_any_connected_graph_gets_a_cvagraph_hierarchy(g: AnnotatedGraph, k: int
     assert groupings(build_planning_hierarchy(reordered(g), max_children=k, top_size=2)) == (
         groupings(h)
     )
+
+
+# -- the parts: level-1 units and the grouping of one level -------------------------------
+
+
+def test_level_one_units_keep_a_room_with_its_door_and_its_objects() -> None:
+    g = AnnotatedGraph(
+        [Vertex("a"), Vertex("b"), Vertex("d", "door"), Vertex("r"), Vertex("k", "key")],
+        [*both("a", "b"), *both("b", "d"), *both("d", "r"), Edge("kr", "k", "r", "at", 0)],
+    )
+    indexed = IndexedGround(g, NAV_TYPES, OBJECT_EDGE_TYPES, DOOR_TYPES)
+    units, sizes, kinds = level_one_units(indexed, 8)
+    named = [{indexed.ids[i] for i in unit} for unit in units]
+    assert {"d", "r", "k"} in named  # door, room and the key in it: one unit
+    assert sizes[named.index({"d", "r", "k"})] == 2  # the key does not count
+    assert kinds[named.index({"d", "r", "k"})] == 1  # a room
+    assert sorted(i for unit in units for i in unit) == list(range(len(g)))
+
+
+@given(st.integers(2, 40), st.integers(2, 9))
+@settings(max_examples=40)
+def test_cluster_partitions_a_path_into_bounded_connected_groups(n: int, capacity: int) -> None:
+    adj = [[j for j in (i - 1, i + 1) if 0 <= j < n] for i in range(n)]
+    groups = cluster(adj, [1] * n, [0] * n, capacity)
+    assert sorted(v for grp in groups for v in grp) == list(range(n))
+    assert all(len(grp) <= capacity for grp in groups)
+    for grp in groups:  # on a path, no group is a bundle of dead ends: each is an interval
+        assert max(grp) - min(grp) == len(grp) - 1
+    group_of = [0] * n
+    for k, grp in enumerate(groups):
+        for v in grp:
+            group_of[v] = k
+    above = project(adj, group_of, len(groups))
+    assert all(len(nbrs) <= 2 for nbrs in above)
+    assert sum(len(nbrs) for nbrs in above) == 2 * (len(groups) - 1)
 
 
 # -- tuning --------------------------------------------------------------------------------

@@ -42,8 +42,8 @@ from multihier.bench_taskography import (
 )
 from multihier.bench_taskography import write_json as write_taskography_json
 from multihier.cli.common import CommandLineError, stdout_console
-from multihier.planning.construct import DEFAULT_CANDIDATES
 from multihier.planning.planners import DEFAULT_PLANNER
+from multihier.planning.tuning import DEFAULT_CANDIDATES
 
 DEFAULT_SIZES_TEXT = ",".join(map(str, DEFAULT_SIZES))
 
