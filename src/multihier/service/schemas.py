@@ -79,18 +79,60 @@ class LevelIn(BaseModel):
 
 
 class HierarchyIn(BaseModel):
-    """A communication hierarchy over the ground of ``world`` (its name or id)."""
+    """A communication hierarchy over the ground of ``world`` (its name or id); it may start
+    with no levels and be built step by step."""
 
     model_config = ConfigDict(extra="forbid")
     world: str = Field(min_length=1)
     name: str = Field(pattern=_ID, max_length=200)
-    levels: list[LevelIn] = Field(min_length=1)
+    levels: list[LevelIn] = []
     ground_labels: dict[str, str] = {}
 
 
 class RenameIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     label: str = Field(min_length=1, max_length=500)
+
+
+class SymbolIn(BaseModel):
+    """A ground symbol of the person's own, labelled ``label``, created at the ground vertex
+    ``at`` (a place); ``id`` defaults to one made from the label."""
+
+    model_config = ConfigDict(extra="forbid")
+    id: str | None = Field(default=None, pattern=_ID, max_length=200)
+    label: str = Field(min_length=1, max_length=500)
+    at: str = Field(min_length=1, max_length=200)
+    type: str = Field(default="place", min_length=1, max_length=200)
+
+
+class RelationIn(BaseModel):
+    """An edge ``from -> to`` of ``type`` (both ways for ``nav``) between ground symbols, at
+    least one of them the person's own."""
+
+    model_config = ConfigDict(extra="forbid")
+    ini: str = Field(alias="from", min_length=1, max_length=200)
+    to: str = Field(min_length=1, max_length=200)
+    type: str = Field(default="nav", min_length=1, max_length=200)
+
+
+class GroupingIn(BaseModel):
+    """A new group of ``members``, symbols of ``level`` (a level's name or index; 0 or
+    ``ground`` for the ground; default: the first member's level), at the level above;
+    ``level_name`` names that level when it is made."""
+
+    model_config = ConfigDict(extra="forbid")
+    level: int | str | None = None
+    members: list[str] = Field(min_length=1)
+    id: str | None = Field(default=None, pattern=_ID, max_length=200)
+    label: str = Field(min_length=1, max_length=500)
+    level_name: str | None = Field(default=None, min_length=1, max_length=200)
+
+
+class GroundOut(BaseModel):
+    """The person's own ground symbols: world-file vertex and edge entries."""
+
+    vertices: list[dict[str, Any]] = []
+    edges: list[dict[str, Any]] = []
 
 
 class HierarchyOut(BaseModel):
@@ -100,6 +142,7 @@ class HierarchyOut(BaseModel):
     owner: str
     levels: list[LevelIn]
     ground_labels: dict[str, str]
+    ground: GroundOut = Field(default_factory=GroundOut)
 
 
 # -- sessions -------------------------------------------------------------------------------
