@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -26,13 +26,44 @@ def serve(
     db: DbOption = DEFAULT_DB,
     host: Annotated[str, typer.Option("--host", help="The address to listen on.")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="The port to listen on.")] = 8000,
+    workers: Annotated[
+        int,
+        typer.Option(
+            "--workers",
+            min=1,
+            help="Server processes (each keeps its own live sessions; all share the database).",
+        ),
+    ] = 1,
+    access_log: Annotated[
+        bool, typer.Option("--access-log/--no-access-log", help="Log every request.")
+    ] = True,
 ) -> None:
     """Run the planning service (OpenAPI description at /docs and /openapi.json)."""
+    import os
+
     import uvicorn
 
-    from multihier.service import create_app
+    from multihier.service import create_app, store
+    from multihier.service.app import DB_ENV
 
-    uvicorn.run(create_app(db), host=host, port=port, log_level="info")
+    options: dict[str, Any] = {
+        "host": host,
+        "port": port,
+        "log_level": "info",
+        "access_log": access_log,
+    }
+    if workers == 1:
+        uvicorn.run(create_app(db), **options)
+        return
+    engine = store.make_engine(db)  # migrate once, before the workers start
+    try:
+        store.migrate(engine)
+    finally:
+        engine.dispose()
+    os.environ[DB_ENV] = db
+    uvicorn.run(
+        "multihier.service.app:app_from_environment", factory=True, workers=workers, **options
+    )
 
 
 def user_add(

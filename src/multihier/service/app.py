@@ -8,6 +8,9 @@ file's problems, a hierarchy's CVAGraph* violations), anything else 500 with a g
 from __future__ import annotations
 
 import logging
+import os
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -19,7 +22,7 @@ from multihier.service import store
 from multihier.service.deps import Context
 from multihier.service.errors import InvalidError, ServiceError, UnauthorizedError
 from multihier.service.limits import BodyLimit
-from multihier.service.routes import hierarchies, people, sessions, worlds
+from multihier.service.routes import hierarchies, maps, people, sessions, web, worlds
 
 log = logging.getLogger("multihier.service")
 
@@ -73,6 +76,14 @@ async def _internal_error(request: Request, error: Exception) -> JSONResponse:
     return JSONResponse({"detail": INTERNAL}, status_code=500)
 
 
+@asynccontextmanager
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    """Before serving: what every first request would otherwise wait for."""
+    context: Context = app.state.context
+    context.live.warm()
+    yield
+
+
 def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
     """The service over the database ``db_url`` (created and migrated to the latest schema
     version when needed); returns the FastAPI application."""
@@ -86,6 +97,7 @@ def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
             "hierarchies, and planning sessions in their words. Authenticate with "
             "'Authorization: Bearer <token>' (`multihier user add NAME` prints one)."
         ),
+        lifespan=_lifespan,
     )
     app.state.context = Context(engine)
     app.add_exception_handler(MultihierError, _multihier_error)
@@ -94,7 +106,20 @@ def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
     app.add_middleware(BodyLimit)
     for module in (worlds, people, hierarchies, sessions):
         app.include_router(module.router)
+    app.include_router(maps.router)
+    app.include_router(web.router)
     return app
 
 
-__all__ = ["INTERNAL", "create_app", "status_of"]
+#: The environment variable that names the database of :func:`app_from_environment`.
+DB_ENV = "MULTIHIER_DB"
+
+
+def app_from_environment() -> FastAPI:
+    """The service over the database the environment variable :data:`DB_ENV` names (else
+    :data:`~multihier.service.store.DEFAULT_DB`): the factory that each worker process of
+    ``multihier serve --workers N`` calls."""
+    return create_app(os.environ.get(DB_ENV) or store.DEFAULT_DB)
+
+
+__all__ = ["DB_ENV", "INTERNAL", "app_from_environment", "create_app", "status_of"]

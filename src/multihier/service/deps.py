@@ -7,13 +7,14 @@ import threading
 from dataclasses import dataclass, field
 from typing import Annotated
 
-from fastapi import Depends, Request
+from fastapi import Depends, Path, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.engine import Engine
 
 from multihier.service import store
 from multihier.service.auth import Person, person_of_token
 from multihier.service.errors import ForbiddenError
+from multihier.service.live import LiveSessions
 from multihier.service.worldtext import WorldCache
 
 
@@ -32,11 +33,16 @@ class SessionLocks:
 
 @dataclass
 class Context:
-    """The service's explicit context: its database, loaded worlds and session locks."""
+    """The service's explicit context: its database, loaded worlds, session locks and live
+    sessions (which share the loaded worlds)."""
 
     engine: Engine
     worlds: WorldCache = field(default_factory=WorldCache)
     locks: SessionLocks = field(default_factory=SessionLocks)
+    live: LiveSessions = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.live = LiveSessions(self.worlds)
 
 
 _bearer = HTTPBearer(auto_error=False, description="The person's token (multihier user add).")
@@ -56,7 +62,7 @@ def current_person(
     credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)],
 ) -> Person:
     """The person whose bearer token the request carries (401 for none)."""
-    with store.transaction(context.engine) as conn:
+    with store.reading(context.engine) as conn:
         return person_of_token(conn, None if credentials is None else credentials.credentials)
 
 
@@ -71,3 +77,8 @@ def current_admin(person: PersonDep) -> Person:
 
 
 AdminDep = Annotated[Person, Depends(current_admin)]
+
+
+#: A row id in a path (``/sessions/{session_id}``): 1 to :data:`~multihier.service.store.MAX_ID`
+#: (a larger number is refused with 422 before it reaches the database, which cannot hold it).
+RowId = Annotated[int, Path(ge=1, le=store.MAX_ID, description="An id, as listed.")]

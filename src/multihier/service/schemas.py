@@ -9,6 +9,8 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from multihier.service.store import MAX_ID
+
 #: The longest operation text a session accepts, in characters.
 MAX_OPERATION = 4000
 
@@ -155,7 +157,7 @@ class SessionIn(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     world: str = Field(min_length=1)
-    hierarchy: int | None = None
+    hierarchy: int | None = Field(default=None, ge=1, le=MAX_ID)
     person: str | None = None
     goal: str = Field(min_length=1, max_length=MAX_OPERATION)
 

@@ -6,8 +6,12 @@ at start-up :func:`migrate` applies, in one transaction each, every version abov
 ``schema_version`` table records, so a database made by an older version opens in a newer one.
 A new version appends a migration and changes the tables below to match what it makes.
 
-On SQLite every transaction is ``BEGIN IMMEDIATE`` (the write lock is taken at the start), so
-two writers never both read and then both write: the second one waits for the first.
+On SQLite the database is in WAL mode (readers and the one writer do not block one another;
+each commit is synced, ``synchronous=FULL``). Every transaction that may write
+(:func:`transaction`) is ``BEGIN IMMEDIATE`` (the write lock is taken at the start), so two
+writers never both read and then both write: the second one waits for the first, up to
+:data:`SQLITE_BUSY_TIMEOUT`. A transaction that only reads (:func:`reading`) is ``BEGIN
+DEFERRED`` and reads a snapshot without waiting for writers.
 """
 
 from __future__ import annotations
@@ -25,6 +29,14 @@ DEFAULT_DB = "sqlite:///multihier.db"
 
 #: How long a SQLite connection waits for another's write lock, in seconds.
 SQLITE_BUSY_TIMEOUT = 30.0
+
+#: The largest id a row can have (a signed 64-bit integer, as SQLite and PostgreSQL keep it).
+MAX_ID = 2**63 - 1
+
+#: SQLite connections kept open for reuse (more are opened when the threads need them).
+SQLITE_POOL_SIZE = 40
+
+_READ_ONLY = "multihier_read_only"  # the execution option of a connection of reading()
 
 metadata = sa.MetaData()
 
@@ -128,15 +140,20 @@ def now() -> datetime:
 
 def make_engine(url: str) -> Engine:
     """An engine for ``url``; on SQLite, connections usable from any thread, a busy timeout,
-    foreign keys on, and every transaction begun with ``BEGIN IMMEDIATE``."""
+    foreign keys on, WAL mode for a file, and every transaction begun with ``BEGIN
+    IMMEDIATE`` (``BEGIN DEFERRED`` for :func:`reading`)."""
     parsed = sa.make_url(url)
     if parsed.get_backend_name() != "sqlite":
         return sa.create_engine(url, pool_pre_ping=True)
     kwargs: dict[str, Any] = {
         "connect_args": {"check_same_thread": False, "timeout": SQLITE_BUSY_TIMEOUT}
     }
-    if parsed.database in (None, "", ":memory:"):
+    memory = parsed.database in (None, "", ":memory:")
+    if memory:
         kwargs["poolclass"] = StaticPool
+    else:  # as many connections as the server's threads (opening one is cheap)
+        kwargs["pool_size"] = SQLITE_POOL_SIZE
+        kwargs["max_overflow"] = -1
     engine = sa.create_engine(url, **kwargs)
 
     @sa.event.listens_for(engine, "connect")
@@ -145,11 +162,15 @@ def make_engine(url: str) -> Engine:
         dbapi_conn.isolation_level = None
         cursor = dbapi_conn.cursor()
         cursor.execute("PRAGMA foreign_keys=ON")
+        if not memory:
+            cursor.execute("PRAGMA journal_mode=WAL")
+            cursor.execute("PRAGMA synchronous=FULL")
         cursor.close()
 
     @sa.event.listens_for(engine, "begin")
     def _begin(conn: Connection) -> None:
-        conn.exec_driver_sql("BEGIN IMMEDIATE")
+        read_only = conn.get_execution_options().get(_READ_ONLY, False)
+        conn.exec_driver_sql("BEGIN DEFERRED" if read_only else "BEGIN IMMEDIATE")
 
     return engine
 
@@ -177,14 +198,25 @@ def migrate(engine: Engine, upto: int = LATEST) -> int:
 @contextmanager
 def transaction(engine: Engine) -> Iterator[Connection]:
     """A connection in one transaction, committed when the block ends, rolled back when it
-    raises."""
+    raises (on SQLite it holds the write lock from its start)."""
     with engine.begin() as conn:
         yield conn
+
+
+@contextmanager
+def reading(engine: Engine) -> Iterator[Connection]:
+    """A connection in one transaction that only reads: one snapshot of the database (on
+    SQLite it takes no write lock, so it neither waits for writers nor holds them up)."""
+    with engine.connect() as conn:
+        reader = conn.execution_options(**{_READ_ONLY: True})
+        with reader.begin():
+            yield reader
 
 
 __all__ = [
     "DEFAULT_DB",
     "LATEST",
+    "MAX_ID",
     "MIGRATIONS",
     "current_version",
     "hierarchies",
@@ -193,6 +225,7 @@ __all__ = [
     "migrate",
     "now",
     "people",
+    "reading",
     "schema_version",
     "session_steps",
     "sessions",

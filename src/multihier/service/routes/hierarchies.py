@@ -17,7 +17,7 @@ from sqlalchemy.engine import Connection
 from multihier.errors import UnknownSymbolError
 from multihier.service import store
 from multihier.service.auth import Person
-from multihier.service.deps import Context, ContextDep, PersonDep
+from multihier.service.deps import Context, ContextDep, PersonDep, RowId
 from multihier.service.errors import ConflictError, NotFoundError
 from multihier.service.routes.worlds import world_row
 from multihier.service.schemas import (
@@ -163,7 +163,7 @@ def list_hierarchies(person: PersonDep, context: ContextDep) -> list[dict[str, A
 
 
 @router.get("/{hierarchy_id}", response_model=HierarchyOut, responses=_ERRORS)
-def get_hierarchy(hierarchy_id: int, person: PersonDep, context: ContextDep) -> dict[str, Any]:
+def get_hierarchy(hierarchy_id: RowId, person: PersonDep, context: ContextDep) -> dict[str, Any]:
     """One of the person's hierarchies."""
     with store.transaction(context.engine) as conn:
         row = own_hierarchy(conn, person, hierarchy_id)
@@ -172,7 +172,7 @@ def get_hierarchy(hierarchy_id: int, person: PersonDep, context: ContextDep) -> 
 
 @router.put("/{hierarchy_id}/symbols/{symbol}", response_model=HierarchyOut, responses=_ERRORS)
 def rename_symbol(
-    hierarchy_id: int, symbol: str, body: RenameIn, person: PersonDep, context: ContextDep
+    hierarchy_id: RowId, symbol: str, body: RenameIn, person: PersonDep, context: ContextDep
 ) -> dict[str, Any]:
     """Give the symbol ``symbol`` (a group id, a ground vertex id, or one of the person's own
     ground symbols) the label ``label``; carried singletons above it follow."""
@@ -187,7 +187,7 @@ def rename_symbol(
     "/{hierarchy_id}/symbols", status_code=201, response_model=HierarchyOut, responses=_ERRORS
 )
 def create_symbol(
-    hierarchy_id: int, body: SymbolIn, person: PersonDep, context: ContextDep
+    hierarchy_id: RowId, body: SymbolIn, person: PersonDep, context: ContextDep
 ) -> dict[str, Any]:
     """Create a ground symbol of the person's own labelled ``label`` at the place ``at``: it
     takes the place's position and is joined to it both ways; 409 for an id taken."""
@@ -204,7 +204,7 @@ def create_symbol(
     "/{hierarchy_id}/relations", status_code=201, response_model=HierarchyOut, responses=_ERRORS
 )
 def create_relation(
-    hierarchy_id: int, body: RelationIn, person: PersonDep, context: ContextDep
+    hierarchy_id: RowId, body: RelationIn, person: PersonDep, context: ContextDep
 ) -> dict[str, Any]:
     """Relate two ground symbols, at least one of them the person's own, by an edge of
     ``type`` (both ways for ``nav``); 409 when they are related so already."""
@@ -219,7 +219,7 @@ def create_relation(
     "/{hierarchy_id}/groups", status_code=201, response_model=HierarchyOut, responses=_ERRORS
 )
 def create_group(
-    hierarchy_id: int, body: GroupingIn, person: PersonDep, context: ContextDep
+    hierarchy_id: RowId, body: GroupingIn, person: PersonDep, context: ContextDep
 ) -> dict[str, Any]:
     """Group ``members`` of one level into a new symbol labelled ``label`` at the level above
     (made when missing, the other symbols carried up into it); 409 for an id taken, 422 when
@@ -241,7 +241,7 @@ def create_group(
 
 @router.delete("/{hierarchy_id}/groups/{symbol}", response_model=HierarchyOut, responses=_ERRORS)
 def delete_group(
-    hierarchy_id: int, symbol: str, person: PersonDep, context: ContextDep
+    hierarchy_id: RowId, symbol: str, person: PersonDep, context: ContextDep
 ) -> dict[str, Any]:
     """Ungroup ``symbol``: its members are carried up individually into its place; a top
     level left with carried singletons only is removed."""
@@ -253,7 +253,7 @@ def delete_group(
 
 
 @router.delete("/{hierarchy_id}", status_code=204, responses=_ERRORS)
-def delete_hierarchy(hierarchy_id: int, person: PersonDep, context: ContextDep) -> None:
+def delete_hierarchy(hierarchy_id: RowId, person: PersonDep, context: ContextDep) -> None:
     """Delete one of the person's hierarchies (its sessions keep their own copy)."""
     with store.transaction(context.engine) as conn:
         row = own_hierarchy(conn, person, hierarchy_id)

@@ -9,7 +9,7 @@ from fastapi import APIRouter
 
 from multihier.service import store
 from multihier.service.auth import add_person
-from multihier.service.deps import AdminDep, ContextDep, PersonDep
+from multihier.service.deps import AdminDep, ContextDep, PersonDep, RowId
 from multihier.service.errors import NotFoundError
 from multihier.service.schemas import PersonCreated, PersonIn, PersonOut, Problem
 
@@ -36,7 +36,7 @@ def create_person(body: PersonIn, _admin: AdminDep, context: ContextDep) -> dict
 def list_people(_admin: AdminDep, context: ContextDep) -> list[dict[str, Any]]:
     """Every person (admins only)."""
     t = store.people
-    with store.transaction(context.engine) as conn:
+    with store.reading(context.engine) as conn:
         rows = conn.execute(sa.select(t.c.id, t.c.name, t.c.admin).order_by(t.c.id)).all()
     return [{"id": r.id, "name": r.name, "admin": r.admin} for r in rows]
 
@@ -48,14 +48,14 @@ def read_me(person: PersonDep) -> dict[str, Any]:
 
 
 @router.get("/{person_id}", response_model=PersonOut, responses=_ERRORS)
-def read_person(person_id: int, person: PersonDep, context: ContextDep) -> dict[str, Any]:
+def read_person(person_id: RowId, person: PersonDep, context: ContextDep) -> dict[str, Any]:
     """A person: oneself, or anyone for an admin (another's is 404)."""
     if person_id == person.id:
         return {"id": person.id, "name": person.name, "admin": person.admin}
     if not person.admin:
         raise NotFoundError(f"no person {person_id}")
     t = store.people
-    with store.transaction(context.engine) as conn:
+    with store.reading(context.engine) as conn:
         row = conn.execute(
             sa.select(t.c.id, t.c.name, t.c.admin).where(t.c.id == person_id)
         ).first()

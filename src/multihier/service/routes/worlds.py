@@ -82,7 +82,7 @@ def upload_world(text: YamlBody, admin: AdminDep, context: ContextDep) -> dict[s
 @router.get("", response_model=list[WorldSummary], responses=_ERRORS)
 def list_worlds(_person: PersonDep, context: ContextDep) -> list[dict[str, Any]]:
     """Every world, by name."""
-    with store.transaction(context.engine) as conn:
+    with store.reading(context.engine) as conn:
         rows = conn.execute(sa.select(store.worlds).order_by(store.worlds.c.name)).all()
     return [summary(int(r.id), context.worlds.get(str(r.text))) for r in rows]
 
@@ -90,7 +90,7 @@ def list_worlds(_person: PersonDep, context: ContextDep) -> list[dict[str, Any]]
 @router.get("/{key}", response_model=WorldOut, responses=_ERRORS)
 def get_world(key: str, _person: PersonDep, context: ContextDep) -> dict[str, Any]:
     """The world named (or numbered) ``key``: its summary and its YAML."""
-    with store.transaction(context.engine) as conn:
+    with store.reading(context.engine) as conn:
         row = world_row(conn, key)
     return {**summary(int(row.id), context.worlds.get(str(row.text))), "yaml": str(row.text)}
 
