@@ -9,7 +9,11 @@ planner calls it made. The target: a median of at most 0.3 s per operation on th
 worlds and 1 s on a 10,000-place building.
 
     .venv/bin/python benchmarks/session_latency.py --repeat 3
-    .venv/bin/python benchmarks/session_latency.py --places 10000 --repeat 1 --no-paper
+    .venv/bin/python benchmarks/session_latency.py --places 10000 --repeat 3 --no-paper
+    .venv/bin/python benchmarks/session_latency.py --places 10000 --no-paper --anothers 2
+
+``--anothers N`` asks for another plan N times on the generated building (the second goes on
+with the search of the first).
 """
 
 from __future__ import annotations
@@ -51,16 +55,17 @@ def free_goal(world: World, seed: int) -> str:
     return next((t for t in tasks if t in reach), tasks[0])
 
 
-def building_conversation(world: World, seed: int) -> Conversation:
+def building_conversation(world: World, seed: int, anothers: int = 1) -> Conversation:
     """A conversation on a generated building: a goal room in the occupant's words, the
-    table, a detail, a wing avoided, another plan, a suggested way, the final plan."""
+    table, a detail, a wing avoided, ``anothers`` times another plan, a suggested way, the
+    final plan."""
     occupant = world.model.hierarchy("occupant")
     goal = free_goal(world, seed)
     room = occupant.supervertex(goal, 1)
     goal_wing = occupant.supervertex(goal, 2)
     robot_wing = occupant.supervertex(world.robot, 2)
     assert room is not None
-    floors = {occupant.supervertex(w, 3) for w in (robot_wing, goal_wing) if w is not None}
+    floors = sorted({f for w in (robot_wing, goal_wing) if w and (f := occupant.supervertex(w, 3))})
     # A wing the task does not need: on the goal's floor, not the goal's nor the floor's core.
     wings = [
         w
@@ -70,7 +75,7 @@ def building_conversation(world: World, seed: int) -> Conversation:
         and "core" not in occupant.label(w)
     ]
     avoid = occupant.label(wings[0]) if wings else occupant.label(room)
-    via = [occupant.label(f) for f in floors if f is not None]
+    via = [occupant.label(f) for f in floors]
     return Conversation(
         world=world.name,
         person="occupant",
@@ -81,7 +86,7 @@ def building_conversation(world: World, seed: int) -> Conversation:
             "table",
             "detail",
             f"avoid {avoid}",
-            "another",
+            *["another"] * anothers,
             f"via {', '.join(dict.fromkeys(via))}",
             "finish",
         ),
@@ -140,6 +145,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--places", type=int, nargs="*", default=[], help="generated sizes")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-paper", action="store_true", help="skip the shipped worlds")
+    parser.add_argument(
+        "--anothers", type=int, default=1, help="'another' commands on a generated building"
+    )
     parser.add_argument("--json", type=Path, help="write the results here")
     args = parser.parse_args(argv)
     results = []
@@ -160,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
         base = generate_building(places, args.seed)
         world = with_planning_hierarchy(base, build_planning_hierarchy(base.model.ground))
         made = time.perf_counter() - start
-        conversation = building_conversation(world, args.seed)
+        conversation = building_conversation(world, args.seed, args.anothers)
         print(f"\ngenerated {len(world.model.ground)} places in {made:.1f} s:")
         for command in conversation.commands:
             print(f"  {command}")

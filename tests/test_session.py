@@ -11,10 +11,12 @@ import typer
 from typer.testing import CliRunner
 
 from multihier.errors import MultihierError, UnknownSymbolError
+from multihier.interaction.commands import Verb
 from multihier.interaction.goal import GoalError, distances, goal_candidates
+from multihier.interaction.operations import handlers
 from multihier.interaction.planner import MemoPlanner
 from multihier.interaction.session import Session, SessionError
-from multihier.interaction.state import SessionState
+from multihier.interaction.state import Reply, SessionState
 from multihier.model import AnnotatedGraph, Edge, Hierarchy, MultiAHGraph, Vertex
 from multihier.model.abstraction import Abstraction
 from multihier.planning.planners import PlannerResult, PlannerStatus
@@ -223,6 +225,48 @@ def test_a_session_round_trips_through_json(planned: Session) -> None:
     assert again.report() == session.report()
     assert again.apply("undo").ok
     assert again.state == planned.state
+
+
+def test_another_goes_on_by_cost_and_says_when_there_is_no_other(planned: Session) -> None:
+    session = fresh(planned)
+    first = session.apply("another")
+    assert first.ok
+    assert first.report is not None
+    assert first.report.planning_level == 0  # reported from its ground plan
+    second = session.apply("another")
+    assert second.ok
+    assert second.report is not None
+    assert first.report.cost is not None
+    assert second.report.cost is not None
+    assert second.report.cost > first.report.cost
+    assert texts_of(second) != texts_of(first)
+    state = session.state
+    calls = session.planner.calls
+    third = session.apply("another")
+    assert not third.ok
+    assert "no other plan" in third.message
+    assert session.state == state
+    assert session.planner.calls == calls  # the search is kept: nothing planned again
+    assert session.apply("undo").ok
+    assert session.apply("another").message == second.message
+
+
+def texts_of(reply: Reply) -> list[str]:
+    assert reply.report is not None
+    return [step.text for step in reply.report.view().reading]
+
+
+def test_the_planner_of_a_session_can_be_replaced(office: World) -> None:
+    session = Session(office)
+    counting = CountingPlanner()
+    session.planner = MemoPlanner(counting)
+    session.apply("go to Sam's Office")
+    assert counting.calls > 0
+    assert session.plans.planner is session.planner
+
+
+def test_every_command_word_but_undo_has_its_operation() -> None:
+    assert set(handlers()) == set(Verb) - {Verb.UNDO}
 
 
 def test_a_session_of_another_world_is_refused(planned: Session) -> None:

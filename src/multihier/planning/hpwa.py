@@ -54,7 +54,7 @@ from multihier.planning.levels import Levels, moves_need_relation, reachable_fro
 from multihier.planning.plan import Action, Plan
 from multihier.planning.planners import Planner, PlannerResult, PlannerStatus, get_planner
 from multihier.planning.problem import PlanningProblem, build_problem, check_facts, parse_goal
-from multihier.planning.region import Region, RegionCache, ground_of, object_closure, region
+from multihier.planning.region import Region, RegionCache, ground_of, keep_of, region
 from multihier.planning.state import Fact
 from multihier.planning.validate import check_plan
 
@@ -112,7 +112,11 @@ class HPWAResult:
     superedges for an abstract one); ``seconds`` the wall time, translation included;
     ``validated`` whether the plan was simulated on the ground problem and held (abstract plans
     are not); ``fell_back_flat`` whether the ground was planned in one go as a last resort;
-    ``message`` says why a run failed or what it had to do.
+    ``message`` says why a run failed or what it had to do; ``keep`` is the region planned
+    over, as its ground vertices (None: the whole ground), and ``isolated`` the vertices HPWA
+    made symbols of their own at every level to get the plan (blocking doors; the plan's
+    symbols are those of the hierarchy restricted to ``keep`` with them isolated:
+    :func:`~multihier.planning.region.region`).
     """
 
     status: HPWAStatus
@@ -126,6 +130,8 @@ class HPWAResult:
     message: str = ""
     level: int = 0
     hierarchy: str | None = None
+    keep: frozenset[str] | None = None
+    isolated: frozenset[str] = frozenset()
 
     @property
     def solved(self) -> bool:
@@ -179,6 +185,7 @@ def hpwa(
     allowed: Collection[str] | None = None,
     timeout: float = 30.0,
     cache: RegionCache | None = None,
+    isolated: Collection[str] = frozenset(),
 ) -> HPWAResult:
     """Plan ``goal`` in ``world`` with HPWA over the planning hierarchy ``hierarchy``.
 
@@ -187,7 +194,9 @@ def hpwa(
     ``stop_level`` (0: a ground plan, else an abstract plan of that level). ``forbidden`` are
     ground vertex ids the plan must not use; ``allowed``, when given, the only ground vertices
     it may use (with the robot's place, the goal's vertices and the objects they hold).
-    ``timeout`` bounds the whole run (seconds). Returns an :class:`HPWAResult`; raises
+    ``timeout`` bounds the whole run (seconds). ``isolated`` are ground vertices made symbols
+    of their own from the start (those an earlier run of the task had to isolate, so that this
+    one need not find them again). Returns an :class:`HPWAResult`; raises
     :class:`~multihier.errors.UnknownSymbolError` for an unknown hierarchy, planner or vertex
     and :class:`~multihier.errors.HierarchyError` for levels outside the hierarchy.
     """
@@ -203,6 +212,7 @@ def hpwa(
         hierarchy=hierarchy,
         cache=cache,
     )
+    run.isolated = frozenset(v for v in isolated if v in world.model.ground.vertices)
     h = world.model.hierarchy(hierarchy)
     top = h.height if top_level is None else h.level_index(top_level)
     stop = h.level_index(stop_level)
@@ -341,25 +351,32 @@ class _Run:
 
     def prepare(self) -> HPWAResult | None:
         """Restrict the ground; None to go on, else the result of a run that ends here."""
-        full = self.region
         for what, v in (
             ("robot's place", self.robot),
             *(("goal", g) for g in self.goal_vertices()),
         ):
             if v in self.forbidden:
                 return self.result(HPWAStatus.ERROR, f"the {what} {v!r} is forbidden")
-        keep: frozenset[str] | None = None
-        if self.forbidden or self.allowed is not None:
-            base = frozenset(self.model.ground.vertices) - self.forbidden
-            if self.allowed is not None:
-                wanted = self.allowed | {self.robot} | self.goal_vertices()
-                wanted = object_closure(
-                    self.model.ground, wanted - self.forbidden, full.navigable, full.ties
-                )
-                base &= wanted
-            keep = base
+        keep = keep_of(
+            self.model,
+            self.domain,
+            robot=self.robot,
+            goal=self.goal,
+            forbidden=self.forbidden,
+            allowed=self.allowed,
+            cache=self.cache,
+        )
         self.keep = keep
-        self.use(region(self.model, self.domain, self.hierarchy_name, keep, cache=self.cache))
+        self.use(
+            region(
+                self.model,
+                self.domain,
+                self.hierarchy_name,
+                keep,
+                isolated=self.isolated,
+                cache=self.cache,
+            )
+        )
         if not self.reachable():
             where = "" if keep is None else " within the region allowed"
             return self.result(
@@ -665,4 +682,6 @@ class _Run:
             message=message,
             level=level,
             hierarchy=self.hierarchy_name,
+            keep=self.keep,
+            isolated=self.isolated,
         )

@@ -32,6 +32,7 @@ from multihier.model.hierarchy import Hierarchy, HierarchyKind
 from multihier.model.multiah import MultiAHGraph
 from multihier.planning.construct import OBJECT_EDGE_TYPES
 from multihier.planning.domain import Domain
+from multihier.planning.state import Fact
 
 
 def navigation_types(graph: AnnotatedGraph, domain: Domain) -> frozenset[str]:
@@ -86,6 +87,32 @@ def object_closure(
     return frozenset(out)
 
 
+def keep_of(
+    model: MultiAHGraph,
+    domain: Domain,
+    *,
+    robot: str,
+    goal: Iterable[Fact],
+    forbidden: Collection[str] = frozenset(),
+    allowed: Collection[str] | None = None,
+    cache: RegionCache | None = None,
+) -> frozenset[str] | None:
+    """The ground vertices HPWA plans over (None: the whole ground): all but ``forbidden``;
+    with ``allowed``, only those, the robot's place and the goal's vertices, with the objects
+    they hold (:func:`object_closure`), less what is forbidden."""
+    gone = frozenset(forbidden)
+    if not gone and allowed is None:
+        return None
+    ground = model.ground
+    keep = frozenset(ground.vertices) - gone
+    if allowed is not None:
+        whole = region(model, domain, None, None, cache=cache)
+        goal_vertices = {a for f in goal for a in f.args if a in ground.vertices}
+        wanted = (frozenset(allowed) | {robot} | goal_vertices) - gone
+        keep &= object_closure(ground, wanted, whole.navigable, whole.ties)
+    return keep
+
+
 # -- symbols of any hierarchy to ground vertices ------------------------------------------------
 
 
@@ -137,26 +164,29 @@ def _suggest(word: str, ground: AnnotatedGraph, hierarchies: Iterable[Hierarchy]
 # -- restricting a hierarchy ---------------------------------------------------------------------
 
 
-def restrict_hierarchy(hierarchy: Hierarchy, keep: Collection[str]) -> Hierarchy:
+def restrict_hierarchy(
+    hierarchy: Hierarchy, keep: Collection[str], *, ground: AnnotatedGraph | None = None
+) -> Hierarchy:
     """``hierarchy`` over the ground vertices ``keep`` only.
 
     Each level's groups lose the members that are gone; a group left empty is dropped;
     superedges are derived again from the remaining edges (their weights are the least of the
     remaining subedges). Symbol ids, labels and types are kept. The result may fall outside
     CVAGraph* (a level may be disconnected), which planning does not need. Returns the
-    hierarchy itself when ``keep`` holds every ground vertex.
+    hierarchy itself when ``keep`` holds every ground vertex. ``ground``, when given, is the
+    hierarchy's ground restricted to ``keep`` already (it is used as the new ground).
     """
-    ground = hierarchy.ground
-    kept = frozenset(keep) & ground.vertices.keys()
-    if len(kept) == len(ground):
+    whole = hierarchy.ground
+    kept = frozenset(v for v in keep if v in whole.vertices)
+    if len(kept) == len(whole):
         return hierarchy
-    lower = ground.subgraph(kept)
+    lower = whole.subgraph(kept) if ground is None else ground
+    first = lower
     abstractions = []
     for a in hierarchy.abstractions:
         upper = a.upper
-        groups = {
-            x: sorted(m for m in a.subvertices(x) if m in lower.vertices) for x in upper.vertices
-        }
+        present = lower.vertices
+        groups = {x: sorted(m for m in a.subvertices(x) if m in present) for x in upper.vertices}
         groups = {x: members for x, members in groups.items() if members}
         new = _grouped(lower, groups, upper)
         abstractions.append(new)
@@ -165,7 +195,7 @@ def restrict_hierarchy(hierarchy: Hierarchy, keep: Collection[str]) -> Hierarchy
         hierarchy.name,
         hierarchy.kind,
         abstractions,
-        ground=ground.subgraph(kept) if not abstractions else None,
+        ground=first if not abstractions else None,
         owner=hierarchy.owner,
         level_names=hierarchy.level_names,
         ground_labels={v: w for v, w in hierarchy.ground_labels.items() if v in kept},
@@ -423,7 +453,7 @@ def region(
         h = None
         if hierarchy is not None:
             full = model.hierarchy(hierarchy)
-            h = full if keep is None else restrict_hierarchy(full, keep)
+            h = full if keep is None else restrict_hierarchy(full, keep, ground=ground)
         nav_types = navigation_types(ground, domain)
         made = Region(
             ground,
