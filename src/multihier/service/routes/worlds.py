@@ -11,7 +11,7 @@ from sqlalchemy.engine import Connection
 
 from multihier.service import store
 from multihier.service.deps import AdminDep, ContextDep, PersonDep
-from multihier.service.errors import ConflictError, NotFoundError
+from multihier.service.errors import ConflictError, InvalidError, NotFoundError
 from multihier.service.schemas import Problem, WorldOut, WorldSummary
 from multihier.service.worldtext import parse_world
 from multihier.world import World
@@ -40,7 +40,7 @@ def world_row(conn: Connection, key: str) -> sa.Row[Any]:
     """The world named ``key``, or with the id ``key``; raises :class:`NotFoundError`."""
     t = store.worlds
     where = t.c.name == key
-    if key.isdigit():
+    if key.isascii() and key.isdigit() and int(key) <= store.MAX_ID:  # an id the database holds
         where = sa.or_(where, t.c.id == int(key))
     row = conn.execute(sa.select(t).where(where).order_by(t.c.id)).first()
     if row is None:
@@ -66,6 +66,8 @@ def summary(row_id: int, world: World) -> dict[str, Any]:
 def upload_world(text: YamlBody, admin: AdminDep, context: ContextDep) -> dict[str, Any]:
     """Upload a world file; answers its summary (422 with every problem of a bad file)."""
     world = parse_world(text)
+    if len(world.name) > store.MAX_NAME:  # PostgreSQL refuses it; SQLite would keep it whole
+        raise InvalidError(f"the world's name is longer than {store.MAX_NAME} characters")
     with store.transaction(context.engine) as conn:
         taken = conn.execute(sa.select(store.worlds.c.id).where(store.worlds.c.name == world.name))
         if taken.first() is not None:
