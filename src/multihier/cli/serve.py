@@ -6,7 +6,7 @@ from typing import Annotated, Any
 
 import typer
 
-from multihier.cli.common import guarded
+from multihier.cli.common import ExampleOption, WorldArgument, guarded, resolve_world
 
 #: The embedded default store (``multihier.service.store.DEFAULT_DB``; the service itself, with
 #: FastAPI and SQLAlchemy, is imported only by the commands that use it).
@@ -85,6 +85,31 @@ def user_add(
     typer.echo(token)
 
 
+def world_add(
+    world: WorldArgument = None,
+    example: ExampleOption = None,
+    db: DbOption = DEFAULT_DB,
+) -> None:
+    """Add a world to the service's database (as an admin's upload would), checked first; a
+    world of that name already there is an error and is left as it was."""
+    from multihier.service import store
+    from multihier.service.routes.worlds import add_world
+    from multihier.world import example_path
+
+    loaded = resolve_world(world, example)  # every problem of a bad file, with its line
+    source = example_path(example) if example is not None else world
+    assert source is not None
+    text = source.read_text(encoding="utf-8")
+    engine = store.make_engine(db)
+    try:
+        store.migrate(engine)
+        with store.transaction(engine) as conn:
+            key, _world = add_world(conn, text, None)
+    finally:
+        engine.dispose()
+    typer.echo(f"world {loaded.name!r} added (id {key})")
+
+
 def register(app: typer.Typer) -> None:
     """Add ``serve`` and the ``user`` commands (``user add``) to ``app``."""
     app.command("serve")(guarded(serve))
@@ -93,3 +118,8 @@ def register(app: typer.Typer) -> None:
     )
     users.command("add")(guarded(user_add))
     app.add_typer(users, name="user")
+    worlds = typer.Typer(
+        name="world", help="The worlds of the planning service.", no_args_is_help=True
+    )
+    worlds.command("add")(guarded(world_add))
+    app.add_typer(worlds, name="world")

@@ -62,23 +62,30 @@ def summary(row_id: int, world: World) -> dict[str, Any]:
     }
 
 
-@router.post("", status_code=201, response_model=WorldSummary, responses=_ERRORS)
-def upload_world(text: YamlBody, admin: AdminDep, context: ContextDep) -> dict[str, Any]:
-    """Upload a world file; answers its summary (422 with every problem of a bad file)."""
+def add_world(conn: Connection, text: str, admin_id: int | None) -> tuple[int, World]:
+    """Store the world file ``text`` (checked: :class:`InvalidError` with every problem; a name
+    taken is :class:`ConflictError`); returns its id and the world."""
     world = parse_world(text)
     if len(world.name) > store.MAX_NAME:  # PostgreSQL refuses it; SQLite would keep it whole
         raise InvalidError(f"the world's name is longer than {store.MAX_NAME} characters")
-    with store.transaction(context.engine) as conn:
-        taken = conn.execute(sa.select(store.worlds.c.id).where(store.worlds.c.name == world.name))
-        if taken.first() is not None:
-            raise ConflictError(f"world {world.name!r} exists already (delete it first)")
-        key = conn.execute(
-            sa.insert(store.worlds).values(
-                name=world.name, text=text, created_by=admin.id, created=store.now()
-            )
-        ).inserted_primary_key
+    taken = conn.execute(sa.select(store.worlds.c.id).where(store.worlds.c.name == world.name))
+    if taken.first() is not None:
+        raise ConflictError(f"world {world.name!r} exists already (delete it first)")
+    key = conn.execute(
+        sa.insert(store.worlds).values(
+            name=world.name, text=text, created_by=admin_id, created=store.now()
+        )
+    ).inserted_primary_key
     assert key is not None
-    return summary(int(key[0]), world)
+    return int(key[0]), world
+
+
+@router.post("", status_code=201, response_model=WorldSummary, responses=_ERRORS)
+def upload_world(text: YamlBody, admin: AdminDep, context: ContextDep) -> dict[str, Any]:
+    """Upload a world file; answers its summary (422 with every problem of a bad file)."""
+    with store.transaction(context.engine) as conn:
+        key, world = add_world(conn, text, admin.id)
+    return summary(key, world)
 
 
 @router.get("", response_model=list[WorldSummary], responses=_ERRORS)
