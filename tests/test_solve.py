@@ -1,4 +1,6 @@
-"""`multihier solve`: Ψ read backwards (pddl_graph), HPWA on PDDL (hpwa_pddl), the command."""
+"""`multihier solve`: Ψ read backwards (pddl_graph), HPWA on PDDL (hpwa_pddl and the modules
+it is made of: segments, support, shortening), the command, and the Taskography benchmark's
+cache of flat runs."""
 
 from __future__ import annotations
 
@@ -9,13 +11,18 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
+from multihier.bench_taskography import FlatCache, FlatRun, run_problem
 from multihier.cli.common import guarded
 from multihier.cli.solve import solve
 from multihier.errors import MultihierError
 from multihier.planning.hpwa_pddl import pddl_hierarchy, solve_pddl
 from multihier.planning.pddl_abstract import abstract_domain, level_problem
-from multihier.planning.pddl_graph import pddl_graph, read_pddl
+from multihier.planning.pddl_graph import TINY_DOMAIN, TINY_PROBLEM, pddl_graph, read_pddl
+from multihier.planning.pddl_segments import segment_plan
+from multihier.planning.pddl_shorten import shorten
+from multihier.planning.pddl_support import Support
 from multihier.planning.planners import (
+    GroundAction,
     PddlTask,
     PlannerResult,
     PlannerStatus,
@@ -265,7 +272,8 @@ def _taskography(domain: str, number: int) -> tuple[str, str]:
     [
         ("taskographyv2tiny1", 2),
         ("taskographyv2medium1", 3),
-        pytest.param("taskographyv3tiny10bagslots3", 4, marks=pytest.mark.slow),
+        ("taskographyv2tiny10", 3),
+        ("taskographyv3tiny10bagslots3", 4),
     ],
 )
 def test_solve_taskography_problems(domain: str, number: int) -> None:
@@ -279,6 +287,24 @@ def test_solve_taskography_problems(domain: str, number: int) -> None:
     if not result.fell_back_flat:
         total = len(read_pddl(domain_text, problem_text).objects)
         assert ground.objects < total  # HPWA planned the ground over a part of it
+
+
+def test_ten_items_are_refined_segment_by_segment_over_narrow_problems() -> None:
+    domain_text, problem_text = _taskography("taskographyv2tiny10", 0)
+    result = solve_pddl(domain_text, problem_text, timeout=120)
+    assert result.solved, result.message
+    assert not result.fell_back_flat
+    assert (
+        PddlTask(domain_text, problem_text).replay((a.name, a.args) for a in result.actions) is None
+    )
+    ground = result.levels[-1]
+    segments = [b for b in ground.backtracking if b.startswith("segments:")]
+    assert segments
+    assert int(segments[0].split(":")[1]) >= 5  # ten goal atoms, several per segment at most
+    total = len(read_pddl(domain_text, problem_text).objects)
+    assert ground.objects * 3 < total  # the largest segment problem: under a third of it
+    # flat lama-first needs 232 steps here; the segments give far fewer
+    assert len(result.actions) < 232
 
 
 @pytest.mark.slow
@@ -297,6 +323,161 @@ def test_taskography_plan_validates_with_unified_planning() -> None:
     )
     with SequentialPlanValidator() as validator:
         assert validator.validate(up_problem, plan).status is ValidationResultStatus.VALID
+
+
+# -- segments, support and shortening ---------------------------------------------------------
+
+# Items x and y in r1, z in r3, two bag slots that no fact mentions: load both, carry them.
+BAG_DOMAIN = """(define (domain bag) (:requirements :typing)
+  (:types room item slot agent)
+  (:predicates (conn ?a ?b - room) (at ?i - item ?r - room) (in ?i - item ?s - slot)
+    (bot ?a - agent ?r - room))
+  (:action move :parameters (?a - agent ?from ?to - room)
+    :precondition (and (bot ?a ?from) (conn ?from ?to))
+    :effect (and (not (bot ?a ?from)) (bot ?a ?to)))
+  (:action load :parameters (?a - agent ?i - item ?s - slot ?r - room)
+    :precondition (and (bot ?a ?r) (at ?i ?r))
+    :effect (and (not (at ?i ?r)) (in ?i ?s)))
+  (:action unload :parameters (?a - agent ?i - item ?s - slot ?r - room)
+    :precondition (and (bot ?a ?r) (in ?i ?s))
+    :effect (and (at ?i ?r) (not (in ?i ?s)))))"""
+
+BAG_PROBLEM = """(define (problem bag1) (:domain bag)
+  (:objects r1 r2 r3 - room x y z - item s1 s2 - slot b - agent)
+  (:init (conn r1 r2) (conn r2 r1) (conn r2 r3) (conn r3 r2) (at x r1) (at y r1) (at z r3)
+    (bot b r1))
+  (:goal (and (at x r2) (at y r3) (at z r3))))"""
+
+
+def _steps(text: str) -> list[GroundAction]:
+    return [GroundAction.parse(line) for line in text.strip().splitlines()]
+
+
+def test_segments_cut_where_goals_first_hold_with_subgoals_of_own_objects() -> None:
+    task = PddlTask(BAG_DOMAIN, BAG_PROBLEM)
+    plan = _steps(
+        """(load b x s1 r1)
+        (load b y s2 r1)
+        (move b r1 r2)
+        (unload b x s1 r2)
+        (move b r2 r3)
+        (unload b y s2 r3)"""
+    )
+    goals = [("at", "x", "r2"), ("at", "y", "r3"), ("at", "z", "r3")]
+    identity = {o: o for o in ("r1", "r2", "r3", "x", "y", "z", "s1", "s2", "b")}
+    own = {o: o for o in ("x", "y", "z", "s1", "s2", "b")}
+    segments = segment_plan(task, plan, goals, kappa=identity, nu=identity, own=own)
+    assert [len(s.steps) for s in segments] == [4, 2]
+    assert segments[0].goals == (0,)
+    # y rides along in its slot: the first segment must leave it there
+    assert segments[0].subgoals == (("in", "y", "s2"),)
+    # z is in r3 from the start: it joins the first segment that names r3
+    assert segments[1].goals == (1, 2)
+    assert segments[1].subgoals == ()
+
+
+def test_bag_problem_is_solved_and_valid_through_segments() -> None:
+    result = solve_pddl(BAG_DOMAIN, BAG_PROBLEM, max_children=2, top_size=2)
+    assert result.solved, result.message
+    assert (
+        PddlTask(BAG_DOMAIN, BAG_PROBLEM).replay((a.name, a.args) for a in result.actions) is None
+    )
+    assert {"s1", "s2"} <= set(result.levels[-1].symbols)  # global objects, kept
+
+
+# Three rooms in a row; k2 has a door place d2 (location ld2) and a table place t2 (locations
+# lt2, its main one, and lt2b). Moving between rooms goes through door places only.
+HOUSE_DOMAIN = """(define (domain house) (:requirements :typing)
+  (:types agent room place location)
+  (:predicates (conn ?a ?b - room) (placein ?p - place ?r - room) (door ?p - place ?r - room)
+    (locin ?l - location ?p - place) (mainloc ?l - location ?p - place)
+    (at ?a - agent ?l - location) (inroom ?a - agent ?r - room))
+  (:action gotoroom
+    :parameters (?a - agent ?r1 ?r2 - room ?p1 ?p2 - place ?l1 ?l2 - location)
+    :precondition (and (inroom ?a ?r1) (at ?a ?l1) (conn ?r1 ?r2) (door ?p1 ?r1)
+      (mainloc ?l1 ?p1) (door ?p2 ?r2) (mainloc ?l2 ?p2))
+    :effect (and (not (inroom ?a ?r1)) (inroom ?a ?r2) (not (at ?a ?l1)) (at ?a ?l2)))
+  (:action gotoloc :parameters (?a - agent ?r - room ?p ?q - place ?l ?m - location)
+    :precondition (and (inroom ?a ?r) (at ?a ?l) (placein ?p ?r) (placein ?q ?r)
+      (locin ?l ?p) (mainloc ?m ?q))
+    :effect (and (not (at ?a ?l)) (at ?a ?m))))"""
+
+HOUSE_PROBLEM = """(define (problem house1) (:domain house)
+  (:objects k1 k2 k3 - room d1 d2 t2 d3 - place ld1 ld2 lt2 lt2b ld3 - location bot - agent)
+  (:init (conn k1 k2) (conn k2 k1) (conn k2 k3) (conn k3 k2)
+    (placein d1 k1) (door d1 k1) (placein d2 k2) (door d2 k2) (placein t2 k2)
+    (placein d3 k3) (door d3 k3)
+    (locin ld1 d1) (mainloc ld1 d1) (locin ld2 d2) (mainloc ld2 d2)
+    (locin lt2 t2) (mainloc lt2 t2) (locin lt2b t2) (locin ld3 d3) (mainloc ld3 d3)
+    (inroom bot k1) (at bot ld1))
+  (:goal (inroom bot k3)))"""
+
+
+def test_support_gives_gateways_supports_regions_and_where_things_are() -> None:
+    support = Support(read_pddl(HOUSE_DOMAIN, HOUSE_PROBLEM))
+    assert support.navigation == {"k1", "k2", "k3"}
+    assert support.gateways("k2") == {"d2", "ld2"}  # not the table place t2
+    assert support.support("lt2b") == {"t2"}
+    assert support.support("t2") == {"lt2", "lt2b"}
+    assert support.closure({"k2"}) == {"k2", "d2", "ld2"}
+    assert support.region(["k1"], ["k3"]) == {"k1", "k2", "k3"}
+    assert support.region(["k1"], ["k3"], allowed={"k1"}) == {"k1", "k2", "k3"}  # else any
+    state = support.problem_state()
+    assert support.where("bot", state) == "k1"
+    assert support.where("lt2b", state) == "k2"
+    assert support.homes()["ld3"] == "k3"
+
+
+def test_house_is_solved_over_gateways_only() -> None:
+    result = solve_pddl(HOUSE_DOMAIN, HOUSE_PROBLEM, max_children=2, top_size=2)
+    assert result.solved, result.message
+    assert [a.name for a in result.actions] == ["gotoroom", "gotoroom"]
+
+
+def test_shorten_removes_detours_and_keeps_the_plan_valid() -> None:
+    task = PddlTask(TINY_DOMAIN, TINY_PROBLEM)
+    there = GroundAction("move", ("bot", "r1", "r2"))
+    back = GroundAction("move", ("bot", "r2", "r1"))
+    assert shorten(task, [there, back, there, back, there]) == (there,)
+    assert shorten(task, [there]) == (there,)
+    assert shorten(task, [back, there]) == (back, there)  # fails at once: left as it is
+
+
+# -- the Taskography benchmark's cache of flat runs ----------------------------------------
+
+
+def test_flat_cache_keeps_runs_per_text_search_and_cap(tmp_path: Path) -> None:
+    cache = FlatCache(tmp_path / "flat.json")
+    run = FlatRun("solved", 12.5, 19, True)
+    digest = FlatCache.digest("d", "p")
+    cache.put("dom/problem0.pddl", "lama-first", 120.0, digest, run)
+    again = FlatCache(tmp_path / "flat.json")  # read back from the file
+    found = again.get("dom/problem0.pddl", "lama-first", 120.0, digest)
+    assert found is not None
+    assert (found.status, found.seconds, found.length, found.valid) == ("solved", 12.5, 19, True)
+    assert found.cached
+    assert found.measured_at  # when it was measured
+    assert again.get("dom/problem0.pddl", "lama-first", 60.0, digest) is None
+    assert again.get("dom/problem0.pddl", "other", 120.0, digest) is None
+    assert again.get("dom/problem0.pddl", "lama-first", 120.0, FlatCache.digest("d", "q")) is None
+    (tmp_path / "bad.json").write_text("[1]", encoding="utf-8")
+    with pytest.raises(MultihierError, match=r"bad\.json"):
+        FlatCache(tmp_path / "bad.json")
+
+
+def test_run_problem_reuses_cached_flat_runs(tmp_path: Path) -> None:
+    domain_text, problem_text = _taskography("taskographyv2tiny1", 3)
+    cache = FlatCache(tmp_path / "flat.json")
+    digest = FlatCache.digest(domain_text, problem_text)
+    key = "taskographyv2tiny1/problem3.pddl"
+    for search, seconds in (("lama-first", 2.0), ("lazy_greedy([ff()], preferred=[ff()])", 2.1)):
+        cache.put(key, search, 60.0, digest, FlatRun("solved", seconds, 17, True))
+    row = run_problem(key, domain_text, problem_text, 60.0, cache=cache)
+    assert (row.lama.seconds, row.default.seconds) == (2.0, 2.1)  # no flat run was made
+    assert row.lama.cached
+    assert row.default.cached
+    assert row.hpwa.status == "solved"
+    assert row.hpwa.valid
 
 
 # -- the command -------------------------------------------------------------------------------

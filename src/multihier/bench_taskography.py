@@ -19,11 +19,20 @@ and how many HPWA plans are no longer than lama-first's.
 :meth:`TaskographyResult.to_json` is the JSON of ``benchmarks/taskography.py`` and of the
 ``taskography.json`` that ``multihier bench --taskography DIR`` writes; :func:`read_flat_runs`
 reads the flat runs of such a file back, to run HPWA again without them.
+
+Flat runs are a property of the problem, the search, the cap and the machine, and take most
+of the time of a run (up to the cap each). A :class:`FlatCache` (a JSON file, by default
+``out/taskography-flat.json`` for the script) keeps them between runs: a flat run is reused
+when the problem's text, the search and the cap are the same, and is marked ``cached`` in the
+report (a ``*`` in the table), with the times it was measured. HPWA is always run again; with
+``repeats`` above 1 its seconds are the median of that many runs.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import datetime
+import hashlib
 import json
 import os
 import platform
@@ -71,13 +80,16 @@ class DomainSample:
 
 @dataclass(frozen=True)
 class FlatRun:
-    """One flat Fast Downward run: status, wall seconds, plan length (None: unsolved), and
-    whether the plan replays on the problem."""
+    """One flat Fast Downward run: status, wall seconds, plan length (None: unsolved),
+    whether the plan replays on the problem, and whether the run was read from a
+    :class:`FlatCache` (measured earlier, ``measured_at``, UTC) rather than made now."""
 
     status: str
     seconds: float
     length: int | None
     valid: bool
+    cached: bool = False
+    measured_at: str = ""
 
 
 @dataclass(frozen=True)
@@ -125,8 +137,10 @@ class TaskographySummary:
     """The counts and medians over a list of problems (None where no problem gives a value).
 
     The ratios are medians over the problems both runs solved of flat seconds / HPWA seconds;
-    ``hpwa_no_longer_than_lama`` counts, among the ``comparable_lengths`` problems both solved,
-    those where HPWA's plan has at most as many steps as lama-first's."""
+    ``median_lama_over_median_hpwa`` is the median lama-first seconds over the median HPWA
+    seconds; ``hpwa_no_longer_than_lama`` counts, among the ``comparable_lengths`` problems
+    both solved, those where HPWA's plan has at most as many steps as lama-first's;
+    ``flat_runs_cached`` how many flat runs came from the cache."""
 
     problems: int
     hpwa_solved: int
@@ -141,6 +155,8 @@ class TaskographySummary:
     hpwa_no_longer_than_lama: int
     comparable_lengths: int
     unsolved_by_lama_in_cap: tuple[str, ...]
+    median_lama_over_median_hpwa: float | None = None
+    flat_runs_cached: int = 0
 
 
 @dataclass(frozen=True)
@@ -162,14 +178,19 @@ class TaskographyResult:
     domains: tuple[DomainResult, ...]
     summary: TaskographySummary
     searches: Mapping[str, str] = dataclasses.field(default_factory=lambda: dict(SEARCHES))
+    hpwa_repeats: int = 1
+    flat_cache: str = ""
 
     def to_json(self) -> dict[str, Any]:
         """Return the result as JSON-ready data: ``machine``, ``cap_seconds``, ``searches``,
-        ``domains`` (name to ``rows`` and ``summary``) and ``summary``."""
+        ``hpwa_repeats``, ``flat_cache`` (the cache file, ``""`` for none), ``domains`` (name
+        to ``rows`` and ``summary``) and ``summary``."""
         return {
             "machine": dict(self.machine),
             "cap_seconds": self.cap_seconds,
             "searches": dict(self.searches),
+            "hpwa_repeats": self.hpwa_repeats,
+            "flat_cache": self.flat_cache,
             "domains": {
                 d.name: {
                     "rows": [dataclasses.asdict(r) for r in d.rows],
@@ -237,6 +258,65 @@ def sample_domains(
     return tuple(samples)
 
 
+# -- the flat cache --------------------------------------------------------------------------
+
+
+class FlatCache:
+    """Flat runs kept in a JSON file between benchmark runs, keyed by the problem's key, the
+    search and the cap, and checked against a digest of the domain and problem text."""
+
+    NOTE = (
+        "Flat Fast Downward runs of benchmarks/taskography.py, reused while the problem text, "
+        "search and cap are the same; delete this file to measure them again."
+    )
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self._entries: dict[str, dict[str, Any]] = {}
+        if path.is_file():
+            try:
+                data = json.loads(path.read_text(encoding="utf-8"))
+                self._entries = dict(data["entries"])
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise BenchError(f"taskography: {path} is not a flat-run cache ({exc})") from exc
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    @staticmethod
+    def _key(key: str, search: str, cap: float) -> str:
+        return f"{key}|{search}|{cap:g}"
+
+    @staticmethod
+    def digest(domain: str, problem: str) -> str:
+        """Return the digest of a domain and problem text that an entry is checked against."""
+        return hashlib.sha256((domain + "\0" + problem).encode("utf-8")).hexdigest()[:16]
+
+    def get(self, key: str, search: str, cap: float, digest: str) -> FlatRun | None:
+        """Return the cached run of ``key`` with ``search`` and ``cap`` (marked ``cached``),
+        None when there is none for this text."""
+        entry = self._entries.get(self._key(key, search, cap))
+        if entry is None or entry.get("digest") != digest:
+            return None
+        try:
+            run = FlatRun(**entry["run"])
+        except TypeError:
+            return None
+        return dataclasses.replace(run, cached=True)
+
+    def put(self, key: str, search: str, cap: float, digest: str, run: FlatRun) -> None:
+        """Store ``run`` and write the file (parent folders made)."""
+        stamp = run.measured_at or datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M")
+        stored = dataclasses.replace(run, cached=False, measured_at=stamp)
+        self._entries[self._key(key, search, cap)] = {
+            "digest": digest,
+            "run": dataclasses.asdict(stored),
+        }
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        data = {"note": self.NOTE, "entries": self._entries}
+        self.path.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+
+
 # -- the runs --------------------------------------------------------------------------------
 
 
@@ -256,15 +336,20 @@ def flat_run(search: str, domain: str, problem: str, cap: float) -> FlatRun:
         round(seconds, 3),
         len(result.actions) if result.solved else None,
         result.solved and _valid(domain, problem, result.actions),
+        measured_at=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M"),
     )
 
 
-def hpwa_run(domain: str, problem: str, cap: float) -> HpwaRun:
-    """Return one HPWA run (:func:`solve_pddl`, its defaults, ``timeout=cap``) on the PDDL
-    text. Raises what :func:`solve_pddl` raises for malformed PDDL."""
-    start = time.perf_counter()
-    result = solve_pddl(domain, problem, timeout=cap)
-    seconds = time.perf_counter() - start
+def hpwa_run(domain: str, problem: str, cap: float, *, repeats: int = 1) -> HpwaRun:
+    """Return an HPWA run (:func:`solve_pddl`, its defaults, ``timeout=cap``) on the PDDL
+    text: the last of ``repeats`` runs, with the median of their seconds. Raises what
+    :func:`solve_pddl` raises for malformed PDDL."""
+    times: list[float] = []
+    for _ in range(max(repeats, 1)):
+        start = time.perf_counter()
+        result = solve_pddl(domain, problem, timeout=cap)
+        times.append(time.perf_counter() - start)
+    seconds = statistics.median(times)
     levels = tuple(
         LevelRun(
             r.level, r.objects, len(r.symbols), round(r.planner_seconds, 3), tuple(r.backtracking)
@@ -288,15 +373,27 @@ def run_problem(
     cap: float,
     *,
     flat: tuple[FlatRun, FlatRun] | None = None,
+    cache: FlatCache | None = None,
+    repeats: int = 1,
 ) -> ProblemRun:
     """Return the three runs of one problem named ``key``; ``flat`` (lama, default) are
-    earlier flat runs to keep instead of running them again."""
+    earlier flat runs to keep instead of running them again; else each flat run is read from
+    ``cache`` when it holds it, and stored there when it is made; HPWA is run ``repeats``
+    times (:func:`hpwa_run`)."""
     if flat is None:
-        flat = (
-            flat_run(SEARCHES["lama"], domain, problem, cap),
-            flat_run(SEARCHES["default"], domain, problem, cap),
-        )
-    return ProblemRun(key, flat[0], flat[1], hpwa_run(domain, problem, cap))
+        digest = FlatCache.digest(domain, problem)
+        runs = []
+        for name in ("lama", "default"):
+            search = SEARCHES[name]
+            found = cache.get(key, search, cap, digest) if cache is not None else None
+            if found is None:
+                found = flat_run(search, domain, problem, cap)
+                if cache is not None:
+                    cache.put(key, search, cap, digest, found)
+            runs.append(found)
+        flat = (runs[0], runs[1])
+    hpwa = hpwa_run(domain, problem, cap, repeats=repeats)
+    return ProblemRun(key, flat[0], flat[1], hpwa)
 
 
 def run_taskography(
@@ -307,10 +404,13 @@ def run_taskography(
     progress: Callable[[ProblemRun], None] | None = None,
     domain_done: Callable[[DomainResult], None] | None = None,
     machine: dict[str, Any] | None = None,
+    cache: FlatCache | None = None,
+    repeats: int = 1,
 ) -> TaskographyResult:
     """Run every problem of ``samples`` (:func:`run_problem`, ``cap`` seconds per run) and
     return the :class:`TaskographyResult`. ``earlier`` maps problem keys to flat runs to
-    reuse (:func:`read_flat_runs`); ``progress`` is called after each problem, ``domain_done``
+    reuse (:func:`read_flat_runs`), ``cache`` keeps flat runs between runs; HPWA runs
+    ``repeats`` times per problem; ``progress`` is called after each problem, ``domain_done``
     after each domain; ``machine`` defaults to this Python's version and the core count."""
     earlier = earlier or {}
     domains = []
@@ -320,7 +420,9 @@ def run_taskography(
         for path in sample.problems:
             key = f"{sample.name}/{path.name}"
             problem = path.read_text(encoding="utf-8")
-            row = run_problem(key, domain, problem, cap, flat=earlier.get(key))
+            row = run_problem(
+                key, domain, problem, cap, flat=earlier.get(key), cache=cache, repeats=repeats
+            )
             rows.append(row)
             if progress is not None:
                 progress(row)
@@ -331,7 +433,14 @@ def run_taskography(
     every = [row for d in domains for row in d.rows]
     if machine is None:
         machine = {"python": platform.python_version(), "cpus": os.cpu_count()}
-    return TaskographyResult(machine, cap, tuple(domains), summarise(every))
+    return TaskographyResult(
+        machine,
+        cap,
+        tuple(domains),
+        summarise(every),
+        hpwa_repeats=max(repeats, 1),
+        flat_cache=str(cache.path) if cache is not None else "",
+    )
 
 
 def _median(values: Sequence[float]) -> float | None:
@@ -350,20 +459,26 @@ def summarise(rows: Sequence[ProblemRun]) -> TaskographySummary:
 
     comparable = [(r.lama.length, r.hpwa.length) for r in rows]
     pairs = [(lama, hpwa) for lama, hpwa in comparable if lama is not None and hpwa]
+    median_hpwa = _median([r.hpwa.seconds for r in rows])
+    median_lama = _median([r.lama.seconds for r in rows])
     return TaskographySummary(
         problems=len(rows),
         hpwa_solved=sum(1 for r in rows if r.hpwa.status == "solved"),
         hpwa_solved_valid=sum(1 for r in rows if r.hpwa.valid),
         lama_solved=sum(1 for r in rows if r.lama.status == "solved"),
         default_solved=sum(1 for r in rows if r.default.status == "solved"),
-        median_hpwa_seconds=_median([r.hpwa.seconds for r in rows]),
-        median_lama_seconds=_median([r.lama.seconds for r in rows]),
+        median_hpwa_seconds=median_hpwa,
+        median_lama_seconds=median_lama,
         median_default_seconds=_median([r.default.seconds for r in rows]),
         median_ratio_lama_over_hpwa=_median(ratios(lambda r: r.lama)),
         median_ratio_default_over_hpwa=_median(ratios(lambda r: r.default)),
         hpwa_no_longer_than_lama=sum(1 for lama, hpwa in pairs if hpwa <= lama),
         comparable_lengths=len(pairs),
         unsolved_by_lama_in_cap=tuple(r.problem for r in rows if r.lama.status != "solved"),
+        median_lama_over_median_hpwa=(
+            round(median_lama / median_hpwa, 3) if median_lama and median_hpwa else None
+        ),
+        flat_runs_cached=sum(int(r.lama.cached) + int(r.default.cached) for r in rows),
     )
 
 
@@ -398,16 +513,18 @@ def table_header() -> str:
 
 
 def table_row(row: ProblemRun) -> str:
-    """Return one problem's line: flat seconds and lengths, HPWA's, whether HPWA's plan is
-    valid, lama / HPWA seconds, the objects of the ground problem (``(flat)`` when HPWA fell
-    back to flat planning)."""
+    """Return one problem's line: flat seconds and lengths (``*``: from the cache), HPWA's,
+    whether HPWA's plan is valid, lama / HPWA seconds, the objects of the (largest) ground
+    problem (``(flat)`` when HPWA fell back to flat planning)."""
     lama, default, hpwa = row.lama, row.default, row.hpwa
     ratio = lama.seconds / hpwa.seconds if hpwa.seconds else float("nan")
     ground = "-" if hpwa.ground_objects is None else str(hpwa.ground_objects)
     flat = " (flat)" if hpwa.fell_back_flat else ""
+    lama_s = f"{lama.seconds:.2f}" + ("*" if lama.cached else "")
+    default_s = f"{default.seconds:.2f}" + ("*" if default.cached else "")
     return (
-        f"{row.problem:<40} {lama.seconds:>7.2f} {lama.length or '-':>4} "
-        f"{default.seconds:>7.2f} {hpwa.seconds:>7.2f} {hpwa.length or '-':>4} "
+        f"{row.problem:<40} {lama_s:>7} {lama.length or '-':>4} "
+        f"{default_s:>7} {hpwa.seconds:>7.2f} {hpwa.length or '-':>4} "
         f"{'yes' if hpwa.valid else 'NO':>3} {ratio:>6.1f}  {ground}{flat}"
     )
 
@@ -416,10 +533,28 @@ def domain_line(domain: DomainResult) -> str:
     """Return the one-line summary of a domain."""
     s = domain.summary
     return (
-        f"  {domain.name}: HPWA valid {s.hpwa_solved_valid}/{s.problems}, median flat "
+        f"  {domain.name}: HPWA valid {s.hpwa_solved_valid}/{s.problems}, median wall HPWA "
+        f"{s.median_hpwa_seconds} s, lama {s.median_lama_seconds} s "
+        f"({s.median_lama_over_median_hpwa}x); median flat "
         f"lama/HPWA {s.median_ratio_lama_over_hpwa}x, default/HPWA "
         f"{s.median_ratio_default_over_hpwa}x, no longer than lama "
         f"{s.hpwa_no_longer_than_lama}/{s.comparable_lengths}"
+    )
+
+
+def flat_line(result: TaskographyResult) -> str:
+    """Return the line that says where the flat runs come from (measured now or cached)."""
+    rows = [r for d in result.domains for r in d.rows]
+    runs = [f for r in rows for f in (r.lama, r.default)]
+    cached = [f for f in runs if f.cached]
+    if not cached:
+        return f"flat runs: {len(runs)} measured in this run"
+    stamps = sorted({f.measured_at for f in cached if f.measured_at})
+    when = f", measured {stamps[0]} to {stamps[-1]} UTC" if stamps else ""
+    return (
+        f"flat runs: {len(runs) - len(cached)} measured in this run, {len(cached)} (*) from "
+        f"the cache {result.flat_cache}{when}; HPWA measured in this run"
+        f" (median of {result.hpwa_repeats})"
     )
 
 
@@ -428,7 +563,8 @@ def total_line(summary: TaskographySummary) -> str:
     s = summary
     return (
         f"all: HPWA valid {s.hpwa_solved_valid}/{s.problems}, median wall HPWA "
-        f"{s.median_hpwa_seconds} s, lama {s.median_lama_seconds} s; median ratio "
+        f"{s.median_hpwa_seconds} s, lama {s.median_lama_seconds} s "
+        f"({s.median_lama_over_median_hpwa}x); median ratio "
         f"lama/HPWA {s.median_ratio_lama_over_hpwa}x, default/HPWA "
         f"{s.median_ratio_default_over_hpwa}x; no longer than lama "
         f"{s.hpwa_no_longer_than_lama}/{s.comparable_lengths}"

@@ -85,19 +85,22 @@ def level_problem(
     keep: Iterable[str] | None,
     *,
     name: str | None = None,
+    leave_out: Iterable[str] = (),
 ) -> str:
     """Return the problem as PDDL text at a level.
 
     ``kappa`` maps each object to its symbol (None: the ground, objects keep their types;
     otherwise the symbols are untyped objects); ``keep`` the symbols (or, at the ground, the
     objects) kept, None for all. Facts naming a symbol not kept are dropped; the goal is mapped
-    and kept whole.
+    and kept whole. The objects of ``leave_out`` are left out before κ applies: their facts
+    and their types do not reach their symbols (other items, at an abstract level).
     """
 
     def up(x: str) -> str:
         return kappa.get(x, x) if kappa is not None else x
 
     kept = None if keep is None else set(keep)
+    out = frozenset(leave_out)
     lines = [f"(define (problem {name or problem.name}) (:domain {problem.domain_name})"]
     if kappa is None:
         objs = [o for o in problem.objects if kept is None or o in kept]
@@ -111,10 +114,12 @@ def level_problem(
     if kappa is not None:
         for obj, kind in problem.objects.items():
             symbol = kappa.get(obj)
-            if symbol is not None and (kept is None or symbol in kept):
+            if symbol is not None and obj not in out and (kept is None or symbol in kept):
                 for t in problem.ancestors(kind):
                     facts[f"({type_predicate(t)} {symbol})"] = None
     for entry in problem.init:
+        if out and out.intersection(entry.objects):
+            continue
         mapped = [up(o) for o in entry.objects]
         if kept is not None and any(m not in kept and m not in problem.constants for m in mapped):
             continue

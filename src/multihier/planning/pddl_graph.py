@@ -41,7 +41,7 @@ kept lower-case, and :attr:`PddlProblem.names` gives back each name as the text 
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -167,7 +167,7 @@ def read_pddl(
         if kind not in dom.types:
             raise PddlTextError(f"{where}: object {obj!r} has undeclared type {kind!r}")
     predicates = dom.predicates
-    known = objects.keys() | constants.keys()
+    known = frozenset(objects.keys() | constants.keys())
     init: list[InitEntry] = []
     for expr in prob.get(":init", []):
         init.append(_init_entry(expr, predicates, known, where))
@@ -341,12 +341,13 @@ def _heads(expr: SExpr) -> set[str]:
 
 
 def _init_entry(
-    expr: SExpr, predicates: Mapping[str, int], known: Iterable[str], where: str
+    expr: SExpr, predicates: Mapping[str, int], known: frozenset[str], where: str
 ) -> InitEntry:
-    known = set(known)
-    text = format_sexpr(expr)[:80]
+    def shown() -> str:  # written out only for an error message
+        return repr(format_sexpr(expr)[:80])
+
     if not isinstance(expr, list) or not expr:
-        raise PddlTextError(f"{where}: malformed initial fact {text!r}")
+        raise PddlTextError(f"{where}: malformed initial fact {shown()}")
     if expr[0] == "=" and len(expr) == 3 and isinstance(expr[1], list):
         term = expr[1]
         objs = tuple(a for a in term[1:] if isinstance(a, str))
@@ -356,17 +357,17 @@ def _init_entry(
         return _init_entry(expr[1], predicates, known, where)
     head = expr[0]
     if not isinstance(head, str) or not all(isinstance(a, str) for a in expr[1:]):
-        raise PddlTextError(f"{where}: malformed initial fact {text!r}")
+        raise PddlTextError(f"{where}: malformed initial fact {shown()}")
     if head not in predicates:
-        raise PddlTextError(f"{where}: initial fact {text!r} of unknown predicate {head!r}")
+        raise PddlTextError(f"{where}: initial fact {shown()} of unknown predicate {head!r}")
     objs = tuple(a for a in expr[1:] if isinstance(a, str))
     if len(objs) != predicates[head]:
         raise PddlTextError(
-            f"{where}: initial fact {text!r}: {head!r} takes {predicates[head]} arguments"
+            f"{where}: initial fact {shown()}: {head!r} takes {predicates[head]} arguments"
         )
     for obj in objs:
         if obj not in known:
-            raise PddlTextError(f"{where}: initial fact {text!r} names unknown object {obj!r}")
+            raise PddlTextError(f"{where}: initial fact {shown()} names unknown object {obj!r}")
     return InitEntry(expr, objs, head)
 
 
