@@ -34,26 +34,33 @@ class PddlTextError(MultihierError):
 def parse_sexpr(text: str) -> SExpr:
     """Return the one s-expression in ``text`` (comments dropped, atoms lower-cased)."""
     stack: list[list[SExpr]] = [[]]
-    line = 1
+    position = 0  # of the last token; its line is counted only for an error message
     for match in _TOKEN.finditer(text):
         token = match.group()
-        line = text.count("\n", 0, match.start()) + 1
+        position = match.start()
         if token.startswith(";"):
             continue
         if token == "(":
             stack.append([])
         elif token == ")":
             if len(stack) == 1:
-                raise PddlTextError(f"unbalanced ')' at line {line}")
+                raise PddlTextError(f"unbalanced ')' at line {_line(text, position)}")
             closed = stack.pop()
             stack[-1].append(closed)
         else:
             stack[-1].append(token.lower())
     if len(stack) != 1:
-        raise PddlTextError(f"unbalanced '(': {len(stack) - 1} left open at the end (line {line})")
+        raise PddlTextError(
+            f"unbalanced '(': {len(stack) - 1} left open at the end (line {_line(text, position)})"
+        )
     if len(stack[0]) != 1:
         raise PddlTextError(f"expected one s-expression, found {len(stack[0])}")
     return stack[0][0]
+
+
+def _line(text: str, position: int) -> int:
+    """The line (from 1) of ``position`` in ``text``."""
+    return text.count("\n", 0, position) + 1
 
 
 def format_sexpr(expr: SExpr) -> str:
