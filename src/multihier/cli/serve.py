@@ -37,6 +37,17 @@ def serve(
     access_log: Annotated[
         bool, typer.Option("--access-log/--no-access-log", help="Log every request.")
     ] = True,
+    translators: Annotated[
+        int | None,
+        typer.Option(
+            "--translators",
+            min=0,
+            help=(
+                "Fast Downward translator processes per server process (default: one per "
+                "core; 0 translates in the server process)."
+            ),
+        ),
+    ] = None,
 ) -> None:
     """Run the planning service (OpenAPI description at /docs and /openapi.json)."""
     import os
@@ -44,7 +55,10 @@ def serve(
     import uvicorn
 
     from multihier.service import create_app, store
-    from multihier.service.app import DB_ENV
+    from multihier.service.app import DB_ENV, TRANSLATORS_ENV
+
+    if translators is not None:
+        os.environ[TRANSLATORS_ENV] = str(translators)  # for the worker processes too
 
     options: dict[str, Any] = {
         "host": host,
@@ -53,7 +67,7 @@ def serve(
         "access_log": access_log,
     }
     if workers == 1:
-        uvicorn.run(create_app(db), **options)
+        uvicorn.run(create_app(db, translators=translators), **options)
         return
     engine = store.make_engine(db)  # migrate once, before the workers start
     try:

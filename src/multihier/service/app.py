@@ -18,6 +18,7 @@ from fastapi.responses import JSONResponse
 
 from multihier import __version__
 from multihier.errors import MultihierError, UnknownSymbolError, WorldFileError
+from multihier.planning.planners import fd_inprocess
 from multihier.service import store
 from multihier.service.deps import Context
 from multihier.service.errors import InvalidError, ServiceError, UnauthorizedError
@@ -76,17 +77,56 @@ async def _internal_error(request: Request, error: Exception) -> JSONResponse:
     return JSONResponse({"detail": INTERNAL}, status_code=500)
 
 
+#: The environment variable that sets the number of translator processes of the service
+#: (``multihier serve --translators N``); 0 translates in the server process.
+TRANSLATORS_ENV = "MULTIHIER_TRANSLATORS"
+
+
+def translators_from_environment() -> int | None:
+    """The number of translator processes :data:`TRANSLATORS_ENV` asks for (None when it is
+    unset or empty: one per core). Raises MultihierError when it is not a whole number >= 0."""
+    text = os.environ.get(TRANSLATORS_ENV, "").strip()
+    if not text:
+        return None
+    if not text.isdigit():
+        raise MultihierError(
+            f"{TRANSLATORS_ENV}={text!r}: the number of translator processes must be a whole "
+            "number >= 0"
+        )
+    return int(text)
+
+
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """Before serving: what every first request would otherwise wait for."""
+    """Before serving: what every first request would otherwise wait for, and Fast
+    Downward's translator pool (shut down after serving)."""
     context: Context = app.state.context
     context.live.warm()
-    yield
+    pool = before = fd_inprocess.translator_pool()
+    translators: int | None = app.state.translators
+    if translators != 0:
+        try:
+            pool = fd_inprocess.use_translator_pool(translators)
+        except ModuleNotFoundError:  # no Fast Downward: nothing to translate
+            log.warning("Fast Downward is not installed: no translator pool")
+    try:
+        yield
+    finally:  # a pool that was in use already (the same one kept) is its owner's to end
+        if pool is not None and pool is not before and fd_inprocess.translator_pool() is pool:
+            fd_inprocess.use_translator_pool(0)
 
 
-def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
+def create_app(db_url: str = store.DEFAULT_DB, *, translators: int | None = None) -> FastAPI:
     """The service over the database ``db_url`` (created and migrated to the latest schema
-    version when needed); returns the FastAPI application."""
+    version when needed); returns the FastAPI application.
+
+    While it serves (its lifespan), Fast Downward's small translations run in ``translators``
+    worker processes (:func:`~multihier.planning.planners.fd_inprocess.use_translator_pool`;
+    None: :data:`TRANSLATORS_ENV`, else one per core; 0: in the server process)."""
+    if translators is None:
+        translators = translators_from_environment()
+    elif translators < 0:
+        raise MultihierError(f"translators={translators}: must be >= 0")
     engine = store.make_engine(db_url)
     store.migrate(engine)
     app = FastAPI(
@@ -100,6 +140,7 @@ def create_app(db_url: str = store.DEFAULT_DB) -> FastAPI:
         lifespan=_lifespan,
     )
     app.state.context = Context(engine)
+    app.state.translators = translators
     app.add_exception_handler(MultihierError, _multihier_error)
     app.add_exception_handler(RequestValidationError, _validation_error)
     app.add_exception_handler(Exception, _internal_error)
@@ -122,4 +163,12 @@ def app_from_environment() -> FastAPI:
     return create_app(os.environ.get(DB_ENV) or store.DEFAULT_DB)
 
 
-__all__ = ["DB_ENV", "INTERNAL", "app_from_environment", "create_app", "status_of"]
+__all__ = [
+    "DB_ENV",
+    "INTERNAL",
+    "TRANSLATORS_ENV",
+    "app_from_environment",
+    "create_app",
+    "status_of",
+    "translators_from_environment",
+]

@@ -2,8 +2,9 @@
 
 A small task (domain and problem text of at most ``inprocess_limit`` characters, 100,000 by
 default) is translated in this process and searched by the search binary run directly
-(:mod:`.fd_inprocess`), which saves the start-up of two Python interpreters per call; its
-plans are those of the driver. A larger task, or a search alias other than ``lama-first``,
+(:mod:`.fd_inprocess`; in a pool of translator processes when one is in use, as in the
+service), which saves the start-up of two Python interpreters per call; its plans are those
+of the driver. A larger task, or a search alias other than ``lama-first``,
 goes through the driver, whose translation can be killed on timeout.
 
 The driver script ``fast-downward.py`` inside the installed ``up_fast_downward`` package is
@@ -153,21 +154,20 @@ class FastDownwardPlanner:
     def _solve_inprocess(self, work: Path, deadline: float) -> ProcessOutcome | None:
         """Return the outcome of translating here and searching in ``work`` until ``deadline``
         (``perf_counter`` time), or None when the translator cannot be imported."""
+        search = self._inprocess_search
+        assert search is not None
         try:
-            translator = fd_inprocess.load_translator(fd_inprocess.build_folder(self.driver))
+            translated = fd_inprocess.translate_task(
+                fd_inprocess.build_folder(self.driver),
+                work / "domain.pddl",
+                work / "problem.pddl",
+                work / fd_inprocess.SAS_FILE,
+                self.translate_options,
+                timeout=deadline - time.perf_counter(),
+            )
         except ImportError:
             self._inprocess = False
             return None
-        search = self._inprocess_search
-        assert search is not None
-        translated = fd_inprocess.translate(
-            translator,
-            work / "domain.pddl",
-            work / "problem.pddl",
-            work / fd_inprocess.SAS_FILE,
-            self.translate_options,
-            timeout=deadline - time.perf_counter(),
-        )
         remaining = deadline - time.perf_counter()
         if translated is None or remaining <= 0:
             return ProcessOutcome(None, "", "")

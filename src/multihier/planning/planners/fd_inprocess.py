@@ -12,6 +12,12 @@ and its output is captured while it runs (``sys.stdout`` and ``sys.stderr`` are 
 that time, so whatever another thread prints meanwhile lands in the capture). A translation
 cannot be interrupted, which is why only small tasks take this path.
 
+:func:`use_translator_pool` moves these translations to a pool of persistent worker
+processes (:mod:`.translator_pool`), each with the translator imported once: they then run in
+parallel, and one that exceeds its timeout is killed. The service turns the pool on at
+start-up; the command line keeps the translator in its own process (one call would pay a
+worker's start-up).
+
 Exit codes follow the driver (https://www.fast-downward.org/latest/documentation/exit-codes/):
 the translator's 20 (out of memory) and 31 (input error) as it reports them, 30 for any
 other failure; the search's own codes as they are.
@@ -19,6 +25,7 @@ other failure; the search's own codes as they are.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import importlib
 import importlib.machinery
@@ -32,8 +39,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from multihier.planning.planners.process import ProcessOutcome, run_process_group
+
+if TYPE_CHECKING:
+    from multihier.planning.planners.translator_pool import TranslatorPool
 
 #: The search expressions of the driver's aliases that this path runs itself, copied from
 #: ``driver/aliases.py`` of Fast Downward 24.06 as shipped by up-fast-downward 1.0.0. Other
@@ -58,6 +69,16 @@ PLAN_FILE = "sas_plan"
 _LOCK = threading.Lock()  # held while the translator runs
 _IMPORT_LOCK = threading.Lock()
 _TRANSLATORS: dict[Path, _Translator] = {}
+_POOL_LOCK = threading.Lock()  # held while the translator pool is switched
+
+
+@dataclass
+class _PoolState:
+    pool: TranslatorPool | None = None
+    at_exit: bool = False  # whether the pool's shutdown at exit is registered
+
+
+_POOL = _PoolState()
 
 
 @dataclass(frozen=True)
@@ -198,6 +219,75 @@ def _exit_code(error: SystemExit) -> int:
         return TRANSLATE_CRITICAL_ERROR if code == 1 else code
     print(code, file=sys.stderr)
     return TRANSLATE_CRITICAL_ERROR
+
+
+def use_translator_pool(
+    size: int | None = None, bin_folder: Path | None = None, *, start: bool = True
+) -> TranslatorPool | None:
+    """Translate in a pool of ``size`` worker processes (``os.cpu_count()`` when None) for
+    the build folder ``bin_folder`` (that of the installed driver when None); 0 turns the pool
+    off (translations in this process again).
+
+    Returns the pool now used (None when off). A pool of the same size and folder is kept,
+    another one shut down; ``start`` starts its workers now. The pool is shut down at exit.
+    Raises ModuleNotFoundError when no folder is given and up-fast-downward is missing.
+    """
+    from multihier.planning.planners.translator_pool import TranslatorPool
+
+    with _POOL_LOCK:
+        old = _POOL.pool
+        pool: TranslatorPool | None = None
+        if size != 0:
+            if bin_folder is None:
+                from multihier.planning.planners.fast_downward import find_driver
+
+                bin_folder = build_folder(find_driver())
+            pool = TranslatorPool(bin_folder, size)
+            same = old is not None and (old.bin_folder, old.size) == (bin_folder, pool.size)
+            if old is not None and same and not old.closed:
+                pool, old = old, None
+        _POOL.pool = pool
+        if not _POOL.at_exit:
+            atexit.register(use_translator_pool, 0)
+            _POOL.at_exit = True
+    if old is not None:
+        old.close()
+    if pool is not None and start:
+        pool.start()
+    return pool
+
+
+def translator_pool() -> TranslatorPool | None:
+    """Return the translator pool in use (None: translations run in this process)."""
+    pool = _POOL.pool
+    return None if pool is None or pool.closed else pool
+
+
+def translate_task(
+    bin_folder: Path,
+    domain: Path,
+    problem: Path,
+    sas_file: Path,
+    options: Sequence[str] = (),
+    *,
+    timeout: float | None = None,
+) -> TranslateOutcome | None:
+    """Translate with the translator of ``bin_folder``: in the pool when one is in use for
+    that folder (:func:`use_translator_pool`), else in this process (:func:`translate`).
+
+    Returns the outcome, or None when ``timeout`` seconds passed first. Raises ImportError
+    when the translator cannot be imported.
+    """
+    pool = translator_pool()
+    if pool is not None and pool.bin_folder == bin_folder:
+        from multihier.planning.planners.result import PlannerError
+
+        try:
+            return pool.translate(domain, problem, sas_file, options, timeout=timeout)
+        except PlannerError:  # shut down meanwhile (at exit): translate here
+            pass
+    translator = load_translator(bin_folder)
+    return translate(translator, domain, problem, sas_file, options, timeout=timeout)
 
 
 def search_command(binary: Path, search: str, plan_file: str = PLAN_FILE) -> list[str]:
