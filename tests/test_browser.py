@@ -134,7 +134,7 @@ def test_the_wheelchair_conversation_in_a_browser(served: tuple[str, str]) -> No
             page.click("#start")
             turns = page.locator("#transcript .turn")
             turns.first.wait_for()
-            assert page.locator("#plan-route line.route-seg").count() > 0
+            page.wait_for_selector("#plan-route line.route-seg", state="attached", timeout=15000)
             for k, op in enumerate(["another", "another", "finish"], start=2):
                 page.click(f"#quick button[data-op='{op}']")
                 turns.nth(k - 1).wait_for()
