@@ -9,7 +9,9 @@ hierarchy and remembers what a person meets again:
   (:func:`~multihier.planning.region.keep_of`). The planning hierarchy restricted to that ground,
   with the vertices HPWA isolated (:attr:`~multihier.planning.hpwa.HPWAResult.isolated`), is
   the one the plan's symbols belong to (:meth:`StatePlanning.hierarchy`); the restricted
-  hierarchies are kept in the session's region cache.
+  hierarchies are kept in the session's region cache, whose parent the sessions of a process
+  share (:data:`~multihier.planning.region.SHARED_CACHE`), as they share the world's
+  :class:`~multihier.planning.ground_task.GroundTask` and its bounds.
 - **The level reported** (footnote 10): :meth:`StatePlanning.plan` plans down to a level and
   lower while the plan there says nothing true about the task
   (:mod:`multihier.interaction.faithful`).
@@ -34,9 +36,10 @@ from multihier.model.hierarchy import Hierarchy
 from multihier.planning.alternatives import AlternativeSearch
 from multihier.planning.bound import GroundTask
 from multihier.planning.domain import Domain
+from multihier.planning.ground_task import shared_ground_task
 from multihier.planning.hpwa import HPWAResult, hpwa
 from multihier.planning.planners import Planner
-from multihier.planning.region import RegionCache, keep_of, region
+from multihier.planning.region import SHARED_CACHE, RegionCache, keep_of, region
 from multihier.planning.state import Fact
 
 #: How many alternatives' searches a session keeps (one per task and restriction).
@@ -78,7 +81,7 @@ class StatePlanning:
         self.check = check
         self.reporter = reporter
         self.init = init
-        self.regions = RegionCache(size=32)
+        self.regions = RegionCache(size=32, parent=SHARED_CACHE)
         self._searches: OrderedDict[tuple[Any, ...], AlternativeSearch] = OrderedDict()
         self._task: GroundTask | None = None
 
@@ -228,7 +231,7 @@ class StatePlanning:
             self._searches.move_to_end(key)
             return found
         if self._task is None:
-            self._task = GroundTask(self.world, self.domain, init=self.init)
+            self._task = shared_ground_task(self.world, self.domain, self.init)
         search = AlternativeSearch(
             self.world,
             goal,

@@ -35,7 +35,11 @@ ground plan is also read step by step (``(GO "Hall's desk" to "Hall's door")``) 
 from __future__ import annotations
 
 import re
+import threading
+from collections import OrderedDict
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
 
 from multihier.interaction.report import (
     LevelView,
@@ -62,6 +66,14 @@ TEMPLATES: Mapping[str, str] = {
     "unlock": "UNLOCK {door}",
     "open": "OPEN {door}",
 }
+
+#: How many level views (four times as many schema actions) the reporters of one person
+#: remember before they start over: a session reads the same plans again (``another``,
+#: ``undo``, ``detail``, ``table``, the final report), and so do the sessions of one world.
+VIEWS_KEPT = 1024
+
+#: How many people's memories (:class:`_Memos`) a process keeps.
+MEMOS_KEPT = 16
 
 _SERIES = re.compile(r"^(?P<kind>.*?\S)\s+(?P<number>\d+)$")
 _PLACEHOLDER = re.compile(r"\{(\w+)\}")
@@ -109,7 +121,8 @@ def slot_candidates(domain: Domain, init: Iterable[Fact]) -> dict[tuple[str, int
 
 class Reporter:
     """Tells plans to one person: holds what does not change between reports (the slots'
-    candidates, Ψa of the person's abstractions, the order of their symbols)."""
+    candidates, Ψa of the person's abstractions, the order of their symbols) and remembers
+    the views it made (a view depends only on the ground schema, the level and the start)."""
 
     def __init__(
         self,
@@ -121,12 +134,17 @@ class Reporter:
         self._ground = ground
         self._person = person
         self._domain = domain
+        init = frozenset(init)
         self._slots = slot_candidates(domain, init)
         self._operators = domain.operator_table()
         self._sa: dict[int, StateAbstraction] = {}
         self._order: dict[int, dict[str, int]] = {}
         for k, graph in enumerate(person.levels):
             self._order[k] = {v: i for i, v in enumerate(graph.vertices)}
+        memos = _memos(ground, person, domain, init)
+        self._views: dict[tuple[PlanSchema, int, str], LevelView] = memos.views
+        self._ups = memos.ups
+        self._downs = memos.downs
 
     @property
     def person(self) -> Hierarchy:
@@ -151,17 +169,23 @@ class Reporter:
         ``level`` is 0) to the ground, each parameter refined on its own and type-filtered."""
         actions = []
         for a in plan.actions:
-            sets = []
-            for j, s in enumerate(a.args):
-                ground = (
-                    frozenset([s])
-                    if level == 0 or hierarchy is None
-                    else hierarchy.ground_vertices(s)
-                )
-                allowed = self._slots.get((a.name, j))
-                kept = ground & allowed if allowed is not None else ground
-                sets.append(kept or ground)
-            actions.append(SchemaAction(a.name, tuple(sets)))
+            grounds = tuple(
+                frozenset([s]) if level == 0 or hierarchy is None else hierarchy.ground_vertices(s)
+                for s in a.args
+            )
+            key = (a.name, grounds)
+            made = self._downs.get(key)
+            if made is None:
+                sets = []
+                for j, ground in enumerate(grounds):
+                    allowed = self._slots.get((a.name, j))
+                    kept = ground & allowed if allowed is not None else ground
+                    sets.append(kept or ground)
+                made = SchemaAction(a.name, tuple(sets))
+                if len(self._downs) >= VIEWS_KEPT * 4:
+                    self._downs.clear()
+                self._downs[key] = made
+            actions.append(made)
         return PlanSchema(tuple(actions))
 
     def _labels(self, symbols: Iterable[str], level: int) -> tuple[str, ...]:
@@ -169,24 +193,43 @@ class Reporter:
         return tuple(self.label(s) for s in sorted(symbols, key=lambda s: (order.get(s, 0), s)))
 
     def view(self, schema: PlanSchema, level: int, start: str) -> LevelView:
-        """The ground ``schema`` at ``level`` of the person's hierarchy, read from ``start``."""
-        actions: list[SchemaView | None] = []
-        up_actions: list[SchemaAction | None] = []
-        for a in schema.actions:
+        """The ground ``schema`` at ``level`` of the person's hierarchy, read from ``start``
+        (remembered)."""
+        key = (schema, level, start)
+        found = self._views.get(key)
+        if found is not None:
+            return found
+        actions = tuple(self._action_up(a, level)[1] for a in schema.actions)
+        here = self._person.supervertex(start, level) if level else start
+        reading = self._abstract_reading(schema, actions, here, level)
+        found = LevelView(level, self._person.level_names[level], actions, reading)
+        if len(self._views) >= VIEWS_KEPT:
+            self._views.clear()
+        self._views[key] = found
+        return found
+
+    def _action_up(
+        self, a: SchemaAction, level: int
+    ) -> tuple[SchemaAction | None, SchemaView | None]:
+        """PlanUp of the ground schema action ``a`` to ``level`` and its view in labels (None:
+        undefined there); remembered."""
+        key = (a, level)
+        found = self._ups.get(key)
+        if found is None:
             if level == 0:
                 up: SchemaAction | None = a
             else:
                 one = schema_up(PlanSchema((a,)), self._state_abstraction(level), self._operators)
                 up = None if one is None else one.actions[0]
-            up_actions.append(up)
-            actions.append(
+            view = (
                 None
                 if up is None
                 else SchemaView(up.name, tuple(self._labels(s, level) for s in up.args))
             )
-        here = self._person.supervertex(start, level) if level else start
-        reading = self._abstract_reading(schema, actions, here, level)
-        return LevelView(level, self._person.level_names[level], tuple(actions), reading)
+            if len(self._ups) >= VIEWS_KEPT * 4:
+                self._ups.clear()
+            found = self._ups[key] = (up, view)
+        return found
 
     def _abstract_reading(
         self,
@@ -428,6 +471,41 @@ class Reporter:
                 for a in plan.actions
             ),
         )
+
+
+@dataclass(eq=False)
+class _Memos:
+    """What the reporters of one person in one world remember: views by (ground schema,
+    level, start), PlanUp of schema actions by level, PlanDown of actions by their grounds
+    (each depends only on the person's hierarchy, the domain and the initial facts)."""
+
+    views: dict[tuple[PlanSchema, int, str], LevelView] = field(default_factory=dict)
+    ups: dict[tuple[SchemaAction, int], tuple[SchemaAction | None, SchemaView | None]] = field(
+        default_factory=dict
+    )
+    downs: dict[tuple[str, tuple[frozenset[str], ...]], SchemaAction] = field(default_factory=dict)
+
+
+_MEMOS: OrderedDict[tuple[Any, ...], tuple[AnnotatedGraph, Hierarchy, _Memos]] = OrderedDict()
+_MEMOS_LOCK = threading.Lock()
+
+
+def _memos(
+    ground: AnnotatedGraph, person: Hierarchy, domain: Domain, init: frozenset[Fact]
+) -> _Memos:
+    """The memories shared by the reporters of ``person`` over ``ground`` (one per process;
+    :data:`MEMOS_KEPT` kept)."""
+    key = (id(ground), id(person), domain.name, init)
+    with _MEMOS_LOCK:
+        found = _MEMOS.get(key)
+        if found is not None and found[0] is ground and found[1] is person:
+            _MEMOS.move_to_end(key)
+            return found[2]
+        made = _Memos()
+        _MEMOS[key] = (ground, person, made)
+        while len(_MEMOS) > MEMOS_KEPT:
+            _MEMOS.popitem(last=False)
+        return made
 
 
 def _plural(kind: str) -> str:

@@ -25,7 +25,9 @@ other actions.
   whose key lies in what is forbidden costs no planner call.
 - A domain without compiled operators gets the distance on the navigation graph (or 0).
 
-Every bound is admissible: no plan that uses only the vertices left costs less.
+Every bound is admissible: no plan that uses only the vertices left costs less. Bounds are
+remembered with the :class:`GroundTask` (keyed by the robot, the goal, ``keep``, what is
+forbidden and the expansions), so the sessions that share a task compute each one once.
 """
 
 from __future__ import annotations
@@ -37,7 +39,14 @@ from collections.abc import Collection, Iterator, Mapping, Sequence
 from typing import Any
 
 from multihier.planning.domain import Domain, resolve_domain
-from multihier.planning.ground_task import INF, Action, Delta, GroundTask, ground_task
+from multihier.planning.ground_task import (
+    INF,
+    MEMO_KEPT,
+    Action,
+    Delta,
+    GroundTask,
+    ground_task,
+)
 from multihier.planning.levels import blocking_predicates
 from multihier.planning.region import RegionCache
 from multihier.planning.state import Fact
@@ -92,8 +101,21 @@ class CostBound:
         plan found removes with something it fetched first (a key): the doors HPWA would have
         to isolate (:func:`~multihier.planning.region.isolate`); empty when the search found
         no plan."""
-        self.opened = frozenset()
         gone = frozenset(forbidden)
+        key = ("bound", self.robot, self.goal, self.keep, gone, self.expansions)
+        memo = self.task.memo
+        known = memo.get(key)
+        if known is None:
+            known = (self._bound(gone), self.opened)
+            if len(memo) >= MEMO_KEPT:
+                memo.clear()
+            memo[key] = known
+        value, self.opened = known
+        return value
+
+    def _bound(self, gone: frozenset[str]) -> float:
+        """:meth:`bound`, worked out (it sets :attr:`opened`)."""
+        self.opened = frozenset()
         if any(not self._allowed(a, gone) for a in (self.robot, *self._goal_args())):
             return INF
         if self.target is not None and self.task.follows_graph and not self._reachable(gone):

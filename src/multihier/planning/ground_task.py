@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import heapq
 import math
-from collections import defaultdict
+import threading
+from collections import OrderedDict, defaultdict
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -33,6 +34,15 @@ from multihier.planning.region import RegionCache, region
 from multihier.planning.state import Fact, psi_o
 
 INF = math.inf
+
+SHARED_KEPT = 8
+"""How many ground tasks :func:`shared_ground_task` keeps (one per world a process serves)."""
+
+MEMO_KEPT = 4096
+"""How many entries a :class:`GroundTask`'s ``memo`` holds before it starts over."""
+
+_SHARED: OrderedDict[tuple[Any, ...], tuple[Any, GroundTask]] = OrderedDict()
+_SHARED_LOCK = threading.Lock()
 
 Delta = tuple[frozenset[Fact], frozenset[Fact]]
 """A state as (facts added to the initial state, initial facts removed)."""
@@ -128,6 +138,9 @@ class GroundTask:
         self._index: dict[tuple[str, int], dict[str, list[tuple[str, ...]]]] = {}
         self._at: dict[str, list[Action]] = {}
         self._distances: dict[str, dict[str, float]] = {}
+        self.memo: dict[Any, Any] = {}
+        """What users derive from the task alone (the bounds of :mod:`multihier.planning.
+        bound`), kept with it; bounded to :data:`MEMO_KEPT` entries."""
 
     def distances_to(self, target: str) -> dict[str, float]:
         """The least cost of moving from each vertex to ``target`` (Dijkstra backwards)."""
@@ -175,10 +188,11 @@ class GroundTask:
         asked for)."""
         index = self._index.get((predicate, k))
         if index is None:
-            index = self._index[(predicate, k)] = defaultdict(list)
+            index = defaultdict(list)
             for args in self._every.get(predicate, ()):
                 if k < len(args):
                     index[args[k]].append(args)
+            self._index[(predicate, k)] = index  # whole, for the sessions that share it
         return index
 
     def _bindings(
@@ -208,6 +222,25 @@ class GroundTask:
             b = _unify(lit.args, args, binding)
             if b is not None:
                 yield from self._bindings(rest, b)
+
+
+def shared_ground_task(world: Any, domain: Domain, init: frozenset[Fact]) -> GroundTask:
+    """The :class:`GroundTask` of ``world`` with initial facts ``init``, one per process for
+    the same model, domain, robot, facts and ``init`` (:data:`SHARED_KEPT` kept): the sessions
+    of one world share what it makes when first needed, and the bounds it remembers. Safe
+    to share among threads (what it makes is stored once whole)."""
+    key = (id(world.model), domain.name, world.robot, tuple(world.facts), init)
+    with _SHARED_LOCK:
+        found = _SHARED.get(key)
+        if found is not None and found[0] is world.model:
+            _SHARED.move_to_end(key)
+            return found[1]
+    task = GroundTask(world, domain, init=init)
+    with _SHARED_LOCK:
+        _SHARED[key] = (world.model, task)
+        while len(_SHARED) > SHARED_KEPT:
+            _SHARED.popitem(last=False)
+    return task
 
 
 def ground_task(world: Any, domain: Domain, cache: RegionCache | None = None) -> GroundTask:
@@ -353,4 +386,4 @@ def _unify(
     return out
 
 
-__all__ = ["INF", "Action", "Delta", "GroundTask", "ground_task"]
+__all__ = ["INF", "Action", "Delta", "GroundTask", "ground_task", "shared_ground_task"]

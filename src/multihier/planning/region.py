@@ -20,6 +20,7 @@ vertices they are related to (:func:`object_closure`).
 from __future__ import annotations
 
 import difflib
+import threading
 from collections import OrderedDict, defaultdict
 from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -384,35 +385,58 @@ class Region:
 
 
 class RegionCache:
-    """A small LRU cache of regions, keyed by the world's model and the restriction."""
+    """A small LRU cache of regions, keyed by the world's model and the restriction.
 
-    def __init__(self, size: int = 8) -> None:
+    With a ``parent`` (a cache shared by the sessions of a process, :data:`SHARED_CACHE`), a
+    region not kept here is looked for there, and a region made is kept in both: a region
+    depends only on the model and the restriction, so the sessions of one world make each
+    once. Safe to use from several threads."""
+
+    def __init__(self, size: int = 8, *, parent: RegionCache | None = None) -> None:
         self.size = size
+        self.parent = parent
         self._entries: OrderedDict[tuple[Any, ...], tuple[MultiAHGraph, Region]] = OrderedDict()
+        self._lock = threading.Lock()
 
     def get(self, model: MultiAHGraph, key: tuple[Any, ...]) -> Region | None:
-        """The cached region of ``model`` for ``key``, or None."""
+        """The cached region of ``model`` for ``key`` (here, else in the parent), or None."""
         full = (id(model), *key)
-        entry = self._entries.get(full)
-        if entry is None or entry[0] is not model:
+        with self._lock:
+            entry = self._entries.get(full)
+            if entry is not None and entry[0] is model:
+                self._entries.move_to_end(full)
+                return entry[1]
+        if self.parent is None:
             return None
-        self._entries.move_to_end(full)
-        return entry[1]
+        found = self.parent.get(model, key)
+        if found is not None:
+            self._keep(full, model, found)
+        return found
 
     def put(self, model: MultiAHGraph, key: tuple[Any, ...], region: Region) -> None:
-        """Keep ``region``, forgetting the least recently used one beyond the size."""
-        full = (id(model), *key)
-        self._entries[full] = (model, region)
-        self._entries.move_to_end(full)
-        while len(self._entries) > self.size:
-            self._entries.popitem(last=False)
+        """Keep ``region`` (and in the parent), forgetting the least recently used one beyond
+        the size."""
+        self._keep((id(model), *key), model, region)
+        if self.parent is not None:
+            self.parent.put(model, key, region)
+
+    def _keep(self, full: tuple[Any, ...], model: MultiAHGraph, region: Region) -> None:
+        with self._lock:
+            self._entries[full] = (model, region)
+            self._entries.move_to_end(full)
+            while len(self._entries) > self.size:
+                self._entries.popitem(last=False)
 
     def clear(self) -> None:
-        self._entries.clear()
+        with self._lock:
+            self._entries.clear()
 
     def __len__(self) -> int:
         return len(self._entries)
 
+
+SHARED_CACHE = RegionCache(size=64)
+"""The regions the sessions of a process share (the parent of each session's cache)."""
 
 DEFAULT_CACHE = RegionCache()
 """The cache :func:`region` uses unless given another."""

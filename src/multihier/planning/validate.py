@@ -32,9 +32,11 @@ True
 
 from __future__ import annotations
 
-from collections import defaultdict
+import threading
+from collections import OrderedDict, defaultdict
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from multihier.errors import MultihierError
 from multihier.planning._pddl_parse import PddlLiteral
@@ -99,6 +101,7 @@ def check_plan(problem: PlanningProblem, plan: Plan | Iterable[Action]) -> PlanC
     domain = problem.domain
     state = set(problem.init)
     actions = plan.actions if isinstance(plan, Plan) else tuple(plan)
+    typed: dict[tuple[str, str], bool] = {}  # (argument, type) -> whether it is of the type
     for i, action in enumerate(actions, start=1):
         op = domain.operators.get(action.name)
         if op is None:
@@ -112,7 +115,10 @@ def check_plan(problem: PlanningProblem, plan: Plan | Iterable[Action]) -> PlanC
                 _f(state),
             )
         for (var, wanted), arg in zip(op.parameters, action.args, strict=True):
-            if not _type_ok(problem, arg, wanted):
+            ok = typed.get((arg, wanted))
+            if ok is None:
+                ok = typed[(arg, wanted)] = _type_ok(problem, arg, wanted)
+            if not ok:
                 what = "no object of the problem" if arg not in problem.objects else "not of type"
                 detail = f"{what} {wanted}" if what == "not of type" else what
                 return PlanCheck(
@@ -320,10 +326,30 @@ def relaxed_reachability(problem: PlanningProblem) -> Relaxed:
     precondition literal it matches. A negative precondition ``(not p)`` holds when ``p`` is
     false initially or some reached action deletes it; one whose variables the positive
     literals leave unbound is taken to hold (over-approximating keeps the test sound).
-    Returns a :class:`Relaxed`; raises :class:`PlanCheckError` for an operator richer than
-    STRIPS with negation.
+    Returns a :class:`Relaxed` (remembered: :data:`RELAXED_KEPT`); raises
+    :class:`PlanCheckError` for an operator richer than STRIPS with negation.
     """
+    key = (id(problem.domain), problem.init, problem.goal)
+    with _RELAXED_LOCK:
+        found = _RELAXED.get(key)
+        if found is not None and found[0] is problem.domain:
+            _RELAXED.move_to_end(key)
+            return found[1]
     r = _Relaxer(problem)
     r.run()
     goal_ok = all(f in r.known for f in problem.goal)
-    return Relaxed(frozenset(r.known), frozenset(r.deleted), goal_ok)
+    made = Relaxed(frozenset(r.known), frozenset(r.deleted), goal_ok)
+    with _RELAXED_LOCK:
+        _RELAXED[key] = (problem.domain, made)
+        while len(_RELAXED) > RELAXED_KEPT:
+            _RELAXED.popitem(last=False)
+    return made
+
+
+RELAXED_KEPT = 256
+"""How many outcomes of :func:`relaxed_reachability` a process remembers: it depends only on
+the domain, the initial facts and the goal, and HPWA (of every session of a world) meets the
+same problems again."""
+
+_RELAXED: OrderedDict[tuple[Any, ...], tuple[Domain, Relaxed]] = OrderedDict()
+_RELAXED_LOCK = threading.Lock()
