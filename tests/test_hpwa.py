@@ -35,6 +35,7 @@ from multihier.planning.region import (
     restrict_hierarchy,
 )
 from multihier.planning.state import Fact
+from multihier.planning.validate import check_plan
 from multihier.world import World, load_example
 from multihier.world.generate import generate_building, sample_tasks
 
@@ -508,3 +509,32 @@ def test_alternatives_on_a_generated_building_differ_and_are_ordered() -> None:
 
 def test_no_alternatives_asked_none_given() -> None:
     assert alternatives(_example("wheelchair"), "desk", 0, level_of=("user", 1)) == []
+
+
+@pytest.mark.slow
+def test_a_chain_of_locked_doors_is_isolated_at_once() -> None:
+    """The Fig. 3 building's task behind five locked doors, each key behind the next door:
+    HPWA isolates the whole chain before its first pass, goes down every level and never
+    falls back to planning flat. (The plan is checked on the ground by the project's own
+    validator: unified-planning's takes minutes on a 10,000-place problem; the smaller worlds
+    above go through it.)"""
+    w = _generated(10_000, 0)
+    goals = sample_tasks(w, 5, 0)
+    goal = next(g for g in goals if "f3D-r56-4" in str(g))
+    result = hpwa(w, goal, planner="fast-downward")
+    assert result.status is HPWAStatus.SOLVED, result.message
+    assert result.plan is not None
+    assert result.level == 0
+    problem = build_problem(
+        w.model.ground,
+        resolve_domain(w),
+        robot=w.robot,
+        goal=parse_goal(w, goal) if isinstance(goal, str) else tuple(goal),
+        facts=w.facts,
+    )
+    check = check_plan(problem, result.plan)
+    assert check.valid, check.message
+    assert not result.fell_back_flat
+    tags = [t for r in result.levels for t in r.backtracking if t.startswith("isolate:")]
+    assert tags
+    assert len(tags[0].removeprefix("isolate:").split(",")) >= 2

@@ -21,14 +21,23 @@ When it cannot be solved (unsolvable or out of time), HPWA backtracks, in this o
 
 1. *widen*: add the level's symbols adjacent to the kept ones and retry (up to 2 rings);
 2. *isolate*: find, by relaxed reachability, the blocking vertices that kept the robot out
-   (a locked door whose key lies outside the region), make them symbols of their own at every
+   (a locked door whose key lies outside the region), with the doors a relaxed plan of the
+   ground task unlocks (:func:`~multihier.planning.levels.relaxed_unlocks`: the whole chain
+   when a key lies behind another locked door), make them symbols of their own at every
    level (:func:`~multihier.planning.region.isolate`: the room behind becomes a symbol entered
    only through its door, so the door's state is carried up exactly) and plan again from the
-   top (up to :data:`MAX_ISOLATION_ROUNDS` times: a key may lie behind another locked door);
+   top (up to :data:`MAX_ISOLATION_ROUNDS` times);
 3. *re-plan above*: when the level above was itself planned over part of its level, plan it
    again over that part widened around the failing region, and refine the union;
 4. *whole level*: plan the whole level;
 5. *flat*: as a last resort, plan the ground in one go.
+
+**Key chains up front.** When the goal place cannot be reached without entering a vertex whose
+blocking fact only something fetched removes (a locked door: ``unlock`` needs its key) and the
+relaxed plan of the ground task unlocks more than one such door (a key behind another locked
+door), those doors are isolated before the first pass, so the abstract plans fetch the keys
+in order (tag ``isolate:<vertex ids>`` on the top level's record) instead of meeting one door
+per round. One locked door is left to the sealed room that carries its state up.
 
 So HPWA reports UNSOLVABLE only when flat planning does (or when the goal place cannot be
 reached at all on the navigation graph, a planner-free proof). Every final ground plan is
@@ -50,7 +59,14 @@ from typing import Any
 from multihier.errors import HierarchyError, UnknownSymbolError
 from multihier.model.graph import AnnotatedGraph
 from multihier.planning.domain import Domain, resolve_domain
-from multihier.planning.levels import Levels, moves_need_relation, reachable_from
+from multihier.planning.ground_task import ground_task
+from multihier.planning.levels import (
+    Levels,
+    fetched_blocking,
+    moves_need_relation,
+    reachable_from,
+    relaxed_unlocks,
+)
 from multihier.planning.plan import Action, Plan
 from multihier.planning.planners import Planner, PlannerResult, PlannerStatus, get_planner
 from multihier.planning.problem import PlanningProblem, build_problem, check_facts, parse_goal
@@ -327,6 +343,8 @@ class _Run:
             if v not in ground.vertices:
                 raise UnknownSymbolError(v, "the ground vertices (allowed)")
         self.isolated: frozenset[str] = frozenset()
+        self.unlocks: frozenset[str] | None = None
+        self._locked_out: tuple[Region, bool] | None = None
         self.rounds = 0
         self.stop = 0
         self.keep: frozenset[str] | None = None
@@ -391,7 +409,72 @@ class _Run:
         targets = {f.args[0] for f in self.goal if f.predicate == self.domain.robot_at}
         if not targets or not moves_need_relation(self.domain):
             return True
+        hpwa_run = self.hierarchy_name is not None
+        if hpwa_run and self.hard_blocked() - {self.robot} and not self.locked_out():
+            return True  # reached without entering a locked door
         return targets <= reachable_from(self.region.ground, self.robot, self.region.navigation)
+
+    def locked_out(self) -> bool:
+        """True when a robot-at goal vertex cannot be reached over navigation edges without
+        entering a vertex whose blocking fact only something fetched removes (a locked door;
+        decided only for domains whose moves follow a non-local relation, else False). Worked
+        out once per region."""
+        if self._locked_out is None or self._locked_out[0] is not self.region:
+            self._locked_out = (self.region, self._work_out_locked_out())
+        return self._locked_out[1]
+
+    def _work_out_locked_out(self) -> bool:
+        targets = {f.args[0] for f in self.goal if f.predicate == self.domain.robot_at}
+        avoid = self.hard_blocked() - {self.robot}
+        if not targets or not avoid or not moves_need_relation(self.domain):
+            return False
+        reach = reachable_from(self.region.ground, self.robot, self.region.navigation, avoid=avoid)
+        return not targets <= reach
+
+    def hard_blocked(self) -> frozenset[str]:
+        """The region's ground vertices with a blocking fact only something fetched removes
+        (:func:`~multihier.planning.levels.fetched_blocking`: the locked doors)."""
+        hard = fetched_blocking(self.domain)
+        if not hard:
+            return frozenset()
+        return frozenset(
+            f.args[0] for f in self.levels.local_facts() if f.predicate in hard and len(f.args) == 1
+        )
+
+    def key_doors(self) -> frozenset[str]:
+        """The vertices a relaxed plan of the ground task over the region unlocks
+        (:func:`~multihier.planning.levels.relaxed_unlocks`; empty when it finds none);
+        worked out once per run."""
+        if self.unlocks is None:
+            task = ground_task(self.world, self.domain, self.cache)
+            found = None
+            if task.operators is not None:
+                found = relaxed_unlocks(
+                    task,
+                    self.goal,
+                    self.levels.blocking,
+                    graph=self.region.ground,
+                    navigation=self.region.navigation,
+                    hard=self.hard_blocked(),
+                    keep=self.region.keep,
+                )
+            self.unlocks = found or frozenset()
+        return self.unlocks
+
+    def isolate(self, vertices: frozenset[str]) -> None:
+        """Make ``vertices`` symbols of their own from now on (noted as ``isolate:...``)."""
+        self.isolated |= vertices
+        self.notes.append("isolate:" + ",".join(sorted(vertices)))
+        self.use(
+            region(
+                self.model,
+                self.domain,
+                self.hierarchy_name,
+                self.keep,
+                isolated=self.isolated,
+                cache=self.cache,
+            )
+        )
 
     # -- planning -------------------------------------------------------------------------
 
@@ -438,24 +521,17 @@ class _Run:
     def hierarchical(self, top: int, stop: int) -> HPWAResult:
         """Plan from ``top`` down to ``stop``, isolating blockers and restarting as needed."""
         self.stop = stop
+        if self.locked_out():
+            upfront = self.key_doors() - self.isolated
+            if len(upfront) > 1:  # a chain of keys: one round of isolation per door else
+                self.isolate(upfront)
         while True:
             try:
                 plan, records, level = self.descend(top, stop)
                 return self.finish(plan, level, records)
             except _RestartError as restart:
                 self.rounds += 1
-                self.isolated |= restart.vertices
-                self.notes.append("isolate:" + ",".join(sorted(restart.vertices)))
-                self.use(
-                    region(
-                        self.model,
-                        self.domain,
-                        self.hierarchy_name,
-                        self.keep,
-                        isolated=self.isolated,
-                        cache=self.cache,
-                    )
-                )
+                self.isolate(restart.vertices)
                 if self.rounds > MAX_ISOLATION_ROUNDS:
                     return self.flat_fallback(self.partial)
             except _FlatError:
@@ -507,7 +583,7 @@ class _Run:
             return tried, kept, tuple(tags)
         found = self.levels.blockers(tried[-1].problem, below) - self.isolated
         if found and self.rounds < MAX_ISOLATION_ROUNDS:
-            raise _RestartError(found)
+            raise _RestartError(found | (self.key_doors() - self.isolated))
         if kept_here is not None:
             replanned = self.replan_above(level, kept_here, kept, plan)
             if replanned is not None:
