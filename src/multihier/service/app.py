@@ -145,10 +145,8 @@ def create_app(db_url: str = store.DEFAULT_DB, *, translators: int | None = None
     app.add_exception_handler(RequestValidationError, _validation_error)
     app.add_exception_handler(Exception, _internal_error)
     app.add_middleware(BodyLimit)
-    for module in (worlds, people, hierarchies, sessions):
+    for module in (worlds, people, hierarchies, sessions, maps, web):
         app.include_router(module.router)
-    app.include_router(maps.router)
-    app.include_router(web.router)
     return app
 
 
