@@ -52,25 +52,18 @@ from __future__ import annotations
 
 import time
 from collections.abc import Collection, Sequence
-from dataclasses import dataclass
-from enum import StrEnum
 from typing import Any
 
-from multihier.errors import HierarchyError, UnknownSymbolError
+from multihier.errors import HierarchyError
 from multihier.model.graph import AnnotatedGraph
-from multihier.planning.domain import Domain, resolve_domain
-from multihier.planning.ground_task import ground_task
-from multihier.planning.levels import (
-    Levels,
-    fetched_blocking,
-    moves_need_relation,
-    reachable_from,
-    relaxed_unlocks,
-)
-from multihier.planning.plan import Action, Plan
-from multihier.planning.planners import Planner, PlannerResult, PlannerStatus, get_planner
-from multihier.planning.problem import PlanningProblem, build_problem, check_facts, parse_goal
-from multihier.planning.region import Region, RegionCache, ground_of, keep_of, region
+from multihier.planning.domain import Domain
+from multihier.planning.hpwa_backtrack import Backtracking
+from multihier.planning.hpwa_result import HPWAResult, HPWAStatus, LevelRecord
+from multihier.planning.hpwa_run import _Attempt, _FlatError, _RestartError, _StopError
+from multihier.planning.plan import Plan
+from multihier.planning.planners import Planner
+from multihier.planning.problem import build_problem
+from multihier.planning.region import RegionCache, ground_of
 from multihier.planning.state import Fact
 from multihier.planning.validate import check_plan
 
@@ -90,100 +83,6 @@ MAX_ISOLATION_ROUNDS = 4
 
 WIDEN_RINGS = 2
 """How many rings of adjacent symbols a failing region is widened by."""
-
-
-class HPWAStatus(StrEnum):
-    """How an HPWA run ended."""
-
-    SOLVED = "solved"
-    UNSOLVABLE = "unsolvable"
-    TIMEOUT = "timeout"
-    ERROR = "error"
-
-
-@dataclass(frozen=True)
-class LevelRecord:
-    """One level planned: its index, the level's symbols the problem was built over, the
-    number of initial facts, the planner's seconds (all attempts), the level's plan (over the
-    level's vertex ids), the backtracking used to get it (``widen:1``, ``widen:2``,
-    ``isolate:<vertex ids>``, ``replan-above``, ``whole-level``, ``flat``) and the number of
-    planner calls."""
-
-    level: int
-    symbols: frozenset[str]
-    facts: int
-    planner_seconds: float
-    plan: Plan
-    backtracking: tuple[str, ...] = ()
-    attempts: int = 1
-
-
-@dataclass(frozen=True)
-class HPWAResult:
-    """The outcome of :func:`hpwa` or :func:`flat_plan`.
-
-    ``plan`` is over vertex ids of ``level`` (the ground at level 0; None unless solved);
-    ``levels`` one record per level planned, top first; ``cost`` the sum of the navigation
-    weights the plan's moves cost (of the ground edges for a ground plan, of the level's
-    superedges for an abstract one); ``seconds`` the wall time, translation included;
-    ``validated`` whether the plan was simulated on the ground problem and held (abstract plans
-    are not); ``fell_back_flat`` whether the ground was planned in one go as a last resort;
-    ``message`` says why a run failed or what it had to do; ``keep`` is the region planned
-    over, as its ground vertices (None: the whole ground), and ``isolated`` the vertices HPWA
-    made symbols of their own at every level to get the plan (blocking doors; the plan's
-    symbols are those of the hierarchy restricted to ``keep`` with them isolated:
-    :func:`~multihier.planning.region.region`).
-    """
-
-    status: HPWAStatus
-    plan: Plan | None
-    levels: tuple[LevelRecord, ...]
-    cost: float | None
-    seconds: float
-    planner: str
-    validated: bool
-    fell_back_flat: bool
-    message: str = ""
-    level: int = 0
-    hierarchy: str | None = None
-    keep: frozenset[str] | None = None
-    isolated: frozenset[str] = frozenset()
-
-    @property
-    def solved(self) -> bool:
-        """Whether a plan was found."""
-        return self.status is HPWAStatus.SOLVED
-
-
-# -- internal control flow ----------------------------------------------------------------------
-
-
-class _StopError(Exception):
-    """Ends a run early with a status (a timeout, a planner error)."""
-
-    def __init__(self, status: HPWAStatus, message: str) -> None:
-        super().__init__(message)
-        self.status = status
-        self.message = message
-
-
-class _RestartError(Exception):
-    """Plan again from the top with these vertices isolated."""
-
-    def __init__(self, vertices: frozenset[str]) -> None:
-        super().__init__(", ".join(sorted(vertices)))
-        self.vertices = vertices
-
-
-class _FlatError(Exception):
-    """Give up on the hierarchy: plan the ground in one go."""
-
-
-@dataclass
-class _Attempt:
-    problem: PlanningProblem
-    result: PlannerResult
-    plan: Plan | None
 
 
 # -- the public functions -----------------------------------------------------------------------
@@ -302,219 +201,8 @@ def plan_cost(graph: AnnotatedGraph, plan: Plan, domain: Domain) -> float:
 # -- one run ------------------------------------------------------------------------------------
 
 
-class _Run:
+class _Run(Backtracking):
     """The state of one HPWA (or flat) run."""
-
-    def __init__(
-        self,
-        world: Any,
-        goal: Sequence[Fact] | str,
-        *,
-        planner: str | Planner,
-        forbidden: Collection[str],
-        allowed: Collection[str] | None,
-        timeout: float,
-        start: float,
-        hierarchy: str | None,
-        cache: RegionCache | None,
-    ) -> None:
-        self.world = world
-        self.model = world.model
-        self.domain = resolve_domain(world)
-        self.start = start
-        self.deadline = start + timeout
-        self.hierarchy_name = hierarchy
-        self.cache = cache
-        self.planner: Planner = get_planner(planner) if isinstance(planner, str) else planner
-        self.dialect: Any = "strips" if self.planner.name == "pyperplan" else "action-costs"
-        if isinstance(goal, str):
-            self.goal = parse_goal(world, goal, self.domain)
-        else:
-            self.goal = check_facts(goal, self.domain, where="goal")
-        self.robot: str = world.robot
-        self.facts = check_facts(world.facts, self.domain, where="world facts")
-        ground = self.model.ground
-        self.forbidden = frozenset(forbidden)
-        for v in sorted(self.forbidden):
-            if v not in ground.vertices:
-                raise UnknownSymbolError(v, "the ground vertices (forbidden)")
-        self.allowed = None if allowed is None else frozenset(allowed)
-        for v in sorted(self.allowed or ()):
-            if v not in ground.vertices:
-                raise UnknownSymbolError(v, "the ground vertices (allowed)")
-        self.isolated: frozenset[str] = frozenset()
-        self.unlocks: frozenset[str] | None = None
-        self._locked_out: tuple[Region, bool] | None = None
-        self.rounds = 0
-        self.stop = 0
-        self.keep: frozenset[str] | None = None
-        self.partial: list[LevelRecord] = []
-        self.notes: list[str] = []
-        self.fell_back_flat = False
-        self.region: Region = region(self.model, self.domain, None, None, cache=cache)
-        self.levels = self.levels_of(self.region)
-
-    # -- set-up ---------------------------------------------------------------------------
-
-    def goal_vertices(self) -> frozenset[str]:
-        return frozenset(a for f in self.goal for a in f.args if a in self.model.ground.vertices)
-
-    def levels_of(self, where: Region) -> Levels:
-        return Levels(where, self.domain, robot=self.robot, goal=self.goal, facts=self.facts)
-
-    def use(self, where: Region) -> None:
-        """Plan over ``where`` from now on."""
-        self.region = where
-        self.levels = self.levels_of(where)
-
-    def prepare(self) -> HPWAResult | None:
-        """Restrict the ground; None to go on, else the result of a run that ends here."""
-        for what, v in (
-            ("robot's place", self.robot),
-            *(("goal", g) for g in self.goal_vertices()),
-        ):
-            if v in self.forbidden:
-                return self.result(HPWAStatus.ERROR, f"the {what} {v!r} is forbidden")
-        keep = keep_of(
-            self.model,
-            self.domain,
-            robot=self.robot,
-            goal=self.goal,
-            forbidden=self.forbidden,
-            allowed=self.allowed,
-            cache=self.cache,
-        )
-        self.keep = keep
-        self.use(
-            region(
-                self.model,
-                self.domain,
-                self.hierarchy_name,
-                keep,
-                isolated=self.isolated,
-                cache=self.cache,
-            )
-        )
-        if not self.reachable():
-            where = "" if keep is None else " within the region allowed"
-            return self.result(
-                HPWAStatus.UNSOLVABLE,
-                f"the goal cannot be reached from {self.robot!r} on the navigation graph{where}",
-            )
-        return None
-
-    def reachable(self) -> bool:
-        """False when a robot-at goal vertex cannot be reached over navigation edges (only
-        decided for domains whose moves follow a non-local relation; else True)."""
-        targets = {f.args[0] for f in self.goal if f.predicate == self.domain.robot_at}
-        if not targets or not moves_need_relation(self.domain):
-            return True
-        hpwa_run = self.hierarchy_name is not None
-        if hpwa_run and self.hard_blocked() - {self.robot} and not self.locked_out():
-            return True  # reached without entering a locked door
-        return targets <= reachable_from(self.region.ground, self.robot, self.region.navigation)
-
-    def locked_out(self) -> bool:
-        """True when a robot-at goal vertex cannot be reached over navigation edges without
-        entering a vertex whose blocking fact only something fetched removes (a locked door;
-        decided only for domains whose moves follow a non-local relation, else False). Worked
-        out once per region."""
-        if self._locked_out is None or self._locked_out[0] is not self.region:
-            self._locked_out = (self.region, self._work_out_locked_out())
-        return self._locked_out[1]
-
-    def _work_out_locked_out(self) -> bool:
-        targets = {f.args[0] for f in self.goal if f.predicate == self.domain.robot_at}
-        avoid = self.hard_blocked() - {self.robot}
-        if not targets or not avoid or not moves_need_relation(self.domain):
-            return False
-        reach = reachable_from(self.region.ground, self.robot, self.region.navigation, avoid=avoid)
-        return not targets <= reach
-
-    def hard_blocked(self) -> frozenset[str]:
-        """The region's ground vertices with a blocking fact only something fetched removes
-        (:func:`~multihier.planning.levels.fetched_blocking`: the locked doors)."""
-        hard = fetched_blocking(self.domain)
-        if not hard:
-            return frozenset()
-        return frozenset(
-            f.args[0] for f in self.levels.local_facts() if f.predicate in hard and len(f.args) == 1
-        )
-
-    def key_doors(self) -> frozenset[str]:
-        """The vertices a relaxed plan of the ground task over the region unlocks
-        (:func:`~multihier.planning.levels.relaxed_unlocks`; empty when it finds none);
-        worked out once per run."""
-        if self.unlocks is None:
-            task = ground_task(self.world, self.domain, self.cache)
-            found = None
-            if task.operators is not None:
-                found = relaxed_unlocks(
-                    task,
-                    self.goal,
-                    self.levels.blocking,
-                    graph=self.region.ground,
-                    navigation=self.region.navigation,
-                    hard=self.hard_blocked(),
-                    keep=self.region.keep,
-                )
-            self.unlocks = found or frozenset()
-        return self.unlocks
-
-    def isolate(self, vertices: frozenset[str]) -> None:
-        """Make ``vertices`` symbols of their own from now on (noted as ``isolate:...``)."""
-        self.isolated |= vertices
-        self.notes.append("isolate:" + ",".join(sorted(vertices)))
-        self.use(
-            region(
-                self.model,
-                self.domain,
-                self.hierarchy_name,
-                self.keep,
-                isolated=self.isolated,
-                cache=self.cache,
-            )
-        )
-
-    # -- planning -------------------------------------------------------------------------
-
-    def remaining(self) -> float:
-        return self.deadline - time.perf_counter()
-
-    def attempt(
-        self, level: int, kept: frozenset[str] | None, *, last_resort: bool = False
-    ) -> _Attempt:
-        """Build and solve one problem. Raises _StopError on a planner error or when time is up."""
-        if self.remaining() <= 0:
-            raise _StopError(HPWAStatus.TIMEOUT, "out of time")
-        problem = self.levels.problem(level, kept)
-        if all(f in problem.init for f in problem.goal):
-            result = PlannerResult(
-                PlannerStatus.SOLVED, (), 0.0, 0.0, self.planner.name, "the goal holds already"
-            )
-            return _Attempt(problem, result, Plan())
-        domain_text, problem_text = problem.to_pddl(self.dialect)
-        left = self.remaining()
-        budget = left if last_resort else max(min(left, 1.0), left / 2)
-        result = self.planner.solve(domain_text, problem_text, budget)
-        if result.status is PlannerStatus.ERROR:
-            raise _StopError(HPWAStatus.ERROR, result.message or "the planner failed")
-        if result.status is PlannerStatus.TIMEOUT and self.remaining() <= 0:
-            raise _StopError(HPWAStatus.TIMEOUT, f"out of time at level {level}")
-        plan = None
-        if result.solved:
-            plan = Plan(
-                tuple(
-                    Action(a.name, tuple(self.vertex(problem, x) for x in a.args))
-                    for a in result.actions
-                )
-            )
-        return _Attempt(problem, result, plan)
-
-    def vertex(self, problem: PlanningProblem, name: str) -> str:
-        if name in self.domain.constants:
-            return name
-        return problem.names.vertex(name)
 
     # -- the descent ----------------------------------------------------------------------
 
@@ -604,29 +292,6 @@ class _Run:
             raise _FlatError
         return tried, None, tuple(tags)
 
-    def replan_above(
-        self, level: int, kept_here: frozenset[str], failing: frozenset[str], plan: Plan
-    ) -> tuple[_Attempt, frozenset[str], frozenset[str]] | None:
-        """Plan ``level`` again over its kept symbols widened around the failing region of
-        the level below; returns the attempt, the symbols it used and the union to refine
-        (None when that gives nothing new)."""
-        h = self.levels.h
-        a = h.abstractions[level - 1]
-        parents = {p for s in failing if (p := a.supervertex(s)) is not None}
-        region_above = self.levels.widen(level, kept_here | parents)
-        if region_above == kept_here or self.levels.hopeless(level, region_above):
-            return None
-        again = self.attempt(level, region_above)
-        if again.plan is None or again.plan == plan:
-            return None
-        return again, region_above, self.levels.kept_below(again.plan, level) | failing
-
-    def failure(self, attempt: _Attempt) -> tuple[HPWAStatus, str]:
-        status = attempt.result.status
-        if status is PlannerStatus.UNSOLVABLE:
-            return HPWAStatus.UNSOLVABLE, attempt.result.message or "no plan exists"
-        return HPWAStatus.TIMEOUT, attempt.result.message or "out of time"
-
     def flat(self) -> HPWAResult:
         try:
             tried = self.attempt(0, None, last_resort=True)
@@ -649,25 +314,6 @@ class _Run:
         if tried.plan is None:
             return self.result(*self.failure(tried), levels=[*kept, record])
         return self.finish(tried.plan, 0, [*kept, record], lift_to=self.stop)
-
-    def record(
-        self,
-        level: int,
-        kept: frozenset[str] | None,
-        tried: list[_Attempt],
-        final: _Attempt,
-        tags: tuple[str, ...],
-    ) -> LevelRecord:
-        symbols = frozenset(final.problem.objects) if kept is None else kept
-        return LevelRecord(
-            level=level,
-            symbols=symbols,
-            facts=len(final.problem.init),
-            planner_seconds=sum(t.result.seconds for t in tried),
-            plan=final.plan if final.plan is not None else Plan(),
-            backtracking=tags,
-            attempts=len(tried),
-        )
 
     # -- results --------------------------------------------------------------------------
 
@@ -715,49 +361,4 @@ class _Run:
         cost = plan_cost(ground, plan, self.domain)
         return self.result(
             HPWAStatus.SOLVED, "", plan=plan, cost=cost, levels=records, validated=True
-        )
-
-    def lift(self, plan: Plan, level: int) -> Plan:
-        """A ground plan abstracted to ``level``: parameters through κ, moves that stay inside
-        one symbol dropped."""
-        sa = self.levels.state_abstraction(level)
-        out = []
-        for action in plan:
-            args = tuple(sa.kappa(a) or a for a in action.args)
-            op = self.domain.operators.get(action.name)
-            if op is not None and len(op.cost_parameters) >= 2:
-                names = [v for v, _ in op.parameters]
-                ends = {args[names.index(c)] for c in op.cost_parameters if c in names}
-                if len(ends) < 2:
-                    continue
-            out.append(Action(action.name, args))
-        return Plan(tuple(out))
-
-    def result(
-        self,
-        status: HPWAStatus,
-        message: str,
-        *,
-        plan: Plan | None = None,
-        cost: float | None = None,
-        levels: Sequence[LevelRecord] = (),
-        validated: bool = False,
-        level: int = 0,
-    ) -> HPWAResult:
-        if self.fell_back_flat and not message:
-            message = "planned flat as a last resort"
-        return HPWAResult(
-            status=status,
-            plan=plan,
-            levels=tuple(levels),
-            cost=cost,
-            seconds=time.perf_counter() - self.start,
-            planner=self.planner.name,
-            validated=validated,
-            fell_back_flat=self.fell_back_flat,
-            message=message,
-            level=level,
-            hierarchy=self.hierarchy_name,
-            keep=self.keep,
-            isolated=self.isolated,
         )
