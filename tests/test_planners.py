@@ -20,6 +20,7 @@ from typing import Any
 
 import pytest
 
+from grids import grid_problem
 from multihier.errors import MultihierError, UnknownSymbolError
 from multihier.planning.planners import (
     FastDownwardPlanner,
@@ -58,22 +59,6 @@ def fixture(name: str) -> tuple[str, str]:
 
 def steps(result: PlannerResult) -> list[tuple[str, tuple[str, ...]]]:
     return [(action.name, action.args) for action in result.actions]
-
-
-def grid_problem(width: int) -> str:
-    """Return a trivial-domain problem: a width x width grid, from one corner to the other."""
-    places = [f"p{x}-{y}" for x in range(width) for y in range(width)]
-    nav = []
-    for x in range(width):
-        for y in range(width):
-            for dx, dy in ((1, 0), (0, 1)):
-                if x + dx < width and y + dy < width:
-                    a, b = f"p{x}-{y}", f"p{x + dx}-{y + dy}"
-                    nav += [f"(nav {a} {b})", f"(nav {b} {a})"]
-    return (
-        f"(define (problem grid) (:domain trivial) (:objects {' '.join(places)} - place)"
-        f" (:init (robot-at p0-0) {' '.join(nav)}) (:goal (robot-at p{width - 1}-{width - 1})))"
-    )
 
 
 def live_processes_in(folder: Path) -> list[int]:

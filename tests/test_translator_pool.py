@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 
+from grids import grid_problem
 from multihier.planning.planners import (
     FastDownwardPlanner,
     PddlTask,
@@ -41,22 +42,6 @@ def fixture(name: str) -> tuple[str, str]:
     return (
         (folder / "domain.pddl").read_text(encoding="utf-8"),
         (folder / "problem.pddl").read_text(encoding="utf-8"),
-    )
-
-
-def grid_problem(width: int) -> str:
-    """Return a trivial-domain problem over a width x width grid (slow to translate)."""
-    places = [f"p{x}-{y}" for x in range(width) for y in range(width)]
-    nav = []
-    for x in range(width):
-        for y in range(width):
-            for dx, dy in ((1, 0), (0, 1)):
-                if x + dx < width and y + dy < width:
-                    a, b = f"p{x}-{y}", f"p{x + dx}-{y + dy}"
-                    nav += [f"(nav {a} {b})", f"(nav {b} {a})"]
-    return (
-        f"(define (problem grid) (:domain trivial) (:objects {' '.join(places)} - place)"
-        f" (:init (robot-at p0-0) {' '.join(nav)}) (:goal (robot-at p{width - 1}-{width - 1})))"
     )
 
 

@@ -24,6 +24,12 @@ class Problem(BaseModel):
     problems: list[str] = []
 
 
+def error_responses(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    """The OpenAPI ``responses`` of a route that may answer these error ``statuses``, each with
+    the :class:`Problem` body."""
+    return {status: {"model": Problem} for status in statuses}
+
+
 # -- people ---------------------------------------------------------------------------------
 
 

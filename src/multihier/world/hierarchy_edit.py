@@ -10,22 +10,11 @@ world file's ``vertices`` and ``edges``). A spec is a plain dict (JSON); every f
 the spec and the world it is over and returns a new spec, leaving the one given unchanged, or
 raises a :class:`~multihier.errors.MultihierError` with a one-line message naming the symbol.
 
-- :func:`create_symbol`: a ground symbol with a label at a place. It takes the place's position,
-  is joined to it by navigation edges both ways (weight 0), remembers the place in the annotation
-  ``created_at``, and joins the person's level-1 group of that place (when there are levels).
-- :func:`relate`: an edge between two ground symbols, at least one of them the person's own.
-- :func:`group`: a new supervertex at the level above the members' level. A missing level is
-  made, every other symbol of the members' level *carried* up into it as a singleton group
-  (id ``<symbol>.<level name>``, the symbol's label or else its id, annotation ``carried:
-  true``). Members leave the groups they were in (a group left empty disappears, and so does a
-  carried singleton above it). At the next level up the new group joins the one group *of the
-  person's own* (not carried) above its members' former groups; when those are all carried
-  singletons it is carried up itself and the same is asked one level higher; when they are two
-  or more of the person's own groups, it is refused naming them.
-- :func:`ungroup`: a group's members are carried up individually into its place. After a group
-  or an ungroup, a top level left with carried singletons only is removed.
-- :func:`rename`: a new label for a group, a ground vertex of the world (a ground label of the
-  person's) or one of the person's ground symbols; carried singletons above follow it.
+The steps: :func:`create_symbol` (a ground symbol with a label at a place) and :func:`relate`
+(an edge with one of the person's own symbols), described in
+:mod:`multihier.world.hierarchy_symbols`; :func:`group` (symbols not grouped yet *carried* up as
+singletons), :func:`ungroup` and :func:`rename`, described in
+:mod:`multihier.world.hierarchy_grouping`.
 
 Every id is new across the whole world: no ground vertex, no group of any hierarchy of the
 world, no symbol of the person's. These functions keep each level a partition of the level

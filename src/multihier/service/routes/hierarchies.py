@@ -24,10 +24,10 @@ from multihier.service.schemas import (
     GroupingIn,
     HierarchyIn,
     HierarchyOut,
-    Problem,
     RelationIn,
     RenameIn,
     SymbolIn,
+    error_responses,
 )
 from multihier.service.worldtext import check_hierarchy, hierarchy_spec
 from multihier.world import World
@@ -35,13 +35,7 @@ from multihier.world import hierarchy_edit as edit
 
 router = APIRouter(prefix="/hierarchies", tags=["hierarchies"])
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
-    401: {"model": Problem},
-    404: {"model": Problem},
-    409: {"model": Problem},
-    413: {"model": Problem},
-    422: {"model": Problem},
-}
+_ERRORS = error_responses(401, 404, 409, 413, 422)
 
 
 def own_hierarchy(conn: Connection, person: Person, hierarchy_id: int) -> sa.Row[Any]:

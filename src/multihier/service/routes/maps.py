@@ -26,17 +26,13 @@ from multihier.service.deps import Context, ContextDep, PersonDep, RowId
 from multihier.service.errors import InvalidError, NotFoundError
 from multihier.service.routes.hierarchies import own_hierarchy
 from multihier.service.routes.worlds import world_row
-from multihier.service.schemas import Problem
+from multihier.service.schemas import error_responses
 from multihier.service.worldtext import person_world_text
 from multihier.world import World
 
 router = APIRouter(tags=["maps"])
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
-    401: {"model": Problem},
-    404: {"model": Problem},
-    422: {"model": Problem},
-}
+_ERRORS = error_responses(401, 404, 422)
 
 
 # -- bodies -----------------------------------------------------------------------------------

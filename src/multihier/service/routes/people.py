@@ -11,17 +11,11 @@ from multihier.service import store
 from multihier.service.auth import add_person
 from multihier.service.deps import AdminDep, ContextDep, PersonDep, RowId
 from multihier.service.errors import NotFoundError
-from multihier.service.schemas import PersonCreated, PersonIn, PersonOut, Problem
+from multihier.service.schemas import PersonCreated, PersonIn, PersonOut, error_responses
 
 router = APIRouter(prefix="/people", tags=["people"])
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
-    401: {"model": Problem},
-    403: {"model": Problem},
-    404: {"model": Problem},
-    409: {"model": Problem},
-    422: {"model": Problem},
-}
+_ERRORS = error_responses(401, 403, 404, 409, 422)
 
 
 @router.post("", status_code=201, response_model=PersonCreated, responses=_ERRORS)

@@ -33,23 +33,17 @@ from multihier.service.routes.worlds import world_row
 from multihier.service.schemas import (
     HistoryOut,
     OperationIn,
-    Problem,
     ReplyOut,
     ReportOut,
     SessionIn,
     SessionOut,
+    error_responses,
 )
 from multihier.service.worldtext import check_hierarchy
 
 router = APIRouter(prefix="/sessions", tags=["sessions"])
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
-    401: {"model": Problem},
-    404: {"model": Problem},
-    409: {"model": Problem},
-    413: {"model": Problem},
-    422: {"model": Problem},
-}
+_ERRORS = error_responses(401, 404, 409, 413, 422)
 
 
 def reply_out(step: int, reply: Reply, data: dict[str, Any] | None = None) -> dict[str, Any]:

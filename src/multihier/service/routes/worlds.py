@@ -12,20 +12,13 @@ from sqlalchemy.engine import Connection
 from multihier.service import store
 from multihier.service.deps import AdminDep, ContextDep, PersonDep
 from multihier.service.errors import ConflictError, InvalidError, NotFoundError
-from multihier.service.schemas import Problem, WorldOut, WorldSummary
+from multihier.service.schemas import WorldOut, WorldSummary, error_responses
 from multihier.service.worldtext import parse_world
 from multihier.world import World
 
 router = APIRouter(prefix="/worlds", tags=["worlds"])
 
-_ERRORS: dict[int | str, dict[str, Any]] = {
-    401: {"model": Problem},
-    403: {"model": Problem},
-    404: {"model": Problem},
-    409: {"model": Problem},
-    413: {"model": Problem},
-    422: {"model": Problem},
-}
+_ERRORS = error_responses(401, 403, 404, 409, 413, 422)
 
 YamlBody = Annotated[
     str,
